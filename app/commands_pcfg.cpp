@@ -19,6 +19,7 @@
 
 #include "app/commands.h"
 #include "app/model_factory.h"
+#include "app/sweep/pcfg_sweep.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_pcfg_search.h"
 #include "tasks/prompt/alphabet_presets.h"
@@ -44,15 +45,10 @@ struct PcfgCliOptions {
 };
 
 constexpr const char* kFormat = "paper";
-constexpr int kMaxK = 1024;          // GeneratePcfgTask seeds a cell by k * 1024 + w
-constexpr int kMaxRuns = 100000;
-constexpr int kMaxExamples = 1000;
-constexpr int kMaxAlphabets = 1000;
-// builtin:pcfg-search stops after this many search steps instead of its 200 ms, so
-// that the same command prints the same table under any load. A release build
-// takes 100..350 ms for that many on k = 32, w >= 7, and finds about as many
-// programs on the paper's grid as with the time budget (measured on 20 tasks a cell).
-constexpr std::int64_t kSearchSteps = 50000;
+constexpr int kMaxK = kPcfgMaxK;
+constexpr int kMaxRuns = kPcfgMaxTasksPerCell;
+constexpr int kMaxExamples = kPcfgMaxExamples;
+constexpr int kMaxAlphabets = kPcfgMaxAlphabets;
 
 // What the sweep runs, read from the options before anything is printed.
 struct PcfgPlan {
@@ -62,27 +58,6 @@ struct PcfgPlan {
 };
 
 // ---- reading the options ---------------------------------------------------------
-
-// "1,2,4" -> {1, 2, 4}: whole numbers lo..hi, each once.
-std::vector<int> ParseIntList(const std::string& text, const std::string& option, int lo, int hi) {
-    const std::string expected = "expected whole numbers " + std::to_string(lo) + ".." + std::to_string(hi) +
-                                 " separated by commas, got \"" + text + "\"";
-    std::vector<int> values;
-    size_t start = 0;
-    while (start <= text.size()) {
-        const size_t comma = std::min(text.find(',', start), text.size());
-        const std::string item = text.substr(start, comma - start);
-        if (item.empty() || item.size() > 9 || item.find_first_not_of("0123456789") != std::string::npos)
-            throw InputError(option + ": " + expected);
-        const int value = std::stoi(item);
-        if (value < lo || value > hi) throw InputError(option + ": " + expected);
-        for (int seen : values)
-            if (seen == value) throw InputError(option + ": " + item + " is given twice");
-        values.push_back(value);
-        start = comma + 1;
-    }
-    return values;
-}
 
 // "" when `text` is a seed; CLI11 alone would read "-1" as 2^64 - 1 and saturate
 // larger numbers.
@@ -138,8 +113,8 @@ Alphabet UsableAlphabet(const std::string& spec, const std::string& option, int 
 
 PcfgPlan MakePlan(const PcfgCliOptions& o) {
     PcfgPlan plan;
-    plan.sweep.ks = ParseIntList(o.ks, "--k", 1, kMaxK);
-    plan.sweep.ws = ParseIntList(o.ws, "--w", 0, kMaxK - 1);
+    plan.sweep.ks = ParsePcfgIntList(o.ks, "--k", 1, kMaxK);
+    plan.sweep.ws = ParsePcfgIntList(o.ws, "--w", 0, kMaxK - 1);
     if (PcfgSweepCells(plan.sweep).empty())
         throw InputError("--w: expected at least one w below a k of --k (a cell needs w < k), got \"" + o.ws + "\"");
     if (o.runs < 1 || o.runs > kMaxRuns)
@@ -178,12 +153,8 @@ std::vector<std::unique_ptr<Model>> Models(const PcfgCliOptions& o) {
         std::string error;
         auto model = CreateModel(spec, &error);
         if (!model) throw InputError("--model: " + error);
-        if (auto* search = dynamic_cast<PcfgSearchModel*>(model.get())) {
-            PcfgSearchLimits limits = search->Limits();
-            limits.time_budget_ms = 0;
-            limits.max_expansions = kSearchSteps;
-            search->SetLimits(limits);
-        }
+        // The same command prints the same table on a busy machine.
+        if (auto* search = dynamic_cast<PcfgSearchModel*>(model.get())) search->UseSweepLimits();
         models.push_back(std::move(model));
     }
     return models;
@@ -344,7 +315,7 @@ int RunEvalPcfg(const PcfgCliOptions& o) {
             if (!model->IsBaseline()) continue;
             if (model->Name() == PcfgSearchModel::kName)
                 std::printf("%s%s is a built-in baseline, not a language model (at most %lld search steps a task).\n",
-                            first ? "\n" : "", model->Name().c_str(), static_cast<long long>(kSearchSteps));
+                            first ? "\n" : "", model->Name().c_str(), static_cast<long long>(PcfgSearchModel::kSweepSteps));
             else
                 std::printf("%s%s is a built-in baseline, not a language model.\n", first ? "\n" : "", model->Name().c_str());
             first = false;

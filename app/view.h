@@ -38,6 +38,8 @@ public:
     virtual std::string TextToDraw() const { return ""; }
     // F5 in this view.
     virtual void Predict(Workbench&) {}
+    // Esc in this view: stops what the view is running, if anything.
+    virtual void CancelRunning() {}
 };
 
 // One instance of every registered view, in navigator order.

@@ -3,6 +3,7 @@
 #include "app/views/complete_sinusoid.h"
 #include "app/views/complete_sinusoid_sweep.h"
 #include "app/views/complete_sweeping.h"
+#include "app/views/pcfg_sweep_view.h"
 #include "app/views/pcfg_view.h"
 
 namespace gpm {
@@ -15,6 +16,7 @@ std::vector<std::unique_ptr<View>> CreateViews() {
     views.push_back(std::make_unique<LoopsView>());
     views.push_back(std::make_unique<SweepingView>());
     views.push_back(std::make_unique<PcfgView>());
+    views.push_back(std::make_unique<PcfgSweepView>());
     return views;
 }
 

@@ -99,10 +99,15 @@ public:
     std::unique_ptr<Model> CreateModel(std::string* error) const;
     ModelSpec CurrentModelSpec() const;
     RequestLog& Log() { return *m_log; }
+    std::shared_ptr<RequestLog> SharedLog() const { return m_log; }
     std::vector<std::string> ModelNames() const;
     // Runs the model on every test input of the selected task.
     void PredictSelected();
     const ArcTaskResult* ResultFor(const std::string& task_id) const;
+
+    // The experiment store, opened on first use ($GPM_STORE or the default path);
+    // nullptr with the error shown when it cannot be opened.
+    ExperimentStore* Store();
 
     // ---- evaluate all (worker thread)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
@@ -189,9 +194,6 @@ private:
 
     // Loads every view's part of `state` into new view objects; throws InputError.
     std::vector<std::unique_ptr<View>> LoadViews(const AppState& state) const;
-    // The experiment store, opened on first use ($GPM_STORE or the default path);
-    // nullptr with the error shown when it cannot be opened.
-    ExperimentStore* Store();
     void StartSweep(std::shared_ptr<ArcSweep> sweep);
 
     AppState m_state;

@@ -39,7 +39,10 @@ void Workbench::HandleShortcuts() {
     if (Ctrl() && Pressed('E') && !JobRunning()) StartEvaluateFiltered();
     if (Pressed(keys::kF1)) m_help_popup = true;
     if (io.WantTextInput) return;  // plain keys belong to the text field
-    if (Pressed(keys::kEscape) && JobRunning()) CancelJob();
+    if (Pressed(keys::kEscape)) {
+        if (JobRunning()) CancelJob();
+        else if (view) view->CancelRunning();
+    }
     if (view) return;  // the keys below move through ARC tasks
     const std::vector<int> shown = FilteredTasks();
     if (!shown.empty() && (Pressed(keys::kDown) || Pressed('J') || Pressed(keys::kUp) || Pressed('K'))) {
@@ -191,7 +194,10 @@ void Workbench::Frame() {
     ImGui::SameLine(0, 0);
 
     ImGui::BeginChild("##centre", ImVec2(centre_w, body_h), false);
-    ImGui::BeginChild("##canvas", ImVec2(centre_w, canvas_h), true);
+    // Canvas, bar and prompt pane fill the centre exactly: the spacing between them
+    // comes off the canvas, else the centre overflows and takes a scrollbar's width.
+    const float gaps = 2 * ImGui::GetStyle().ItemSpacing.y;
+    ImGui::BeginChild("##canvas", ImVec2(centre_w, std::max(40.0f, canvas_h - gaps)), true);
     if (View* view = ActiveView()) view->DrawCanvas(*this);
     else DrawArcCanvas(*this);
     ImGui::EndChild();

@@ -282,46 +282,18 @@ ArcSweepOutcome RunArcSweep(ArcSweep& sweep, Model& model, ExperimentStore& stor
         sweep.run.status = kRunRunning;
     }
 
-    std::mutex report_mutex;
-    std::atomic<size_t> next{0};
-    std::atomic<bool> failed{false};
     std::exception_ptr failure;
-    const auto stop = [&] { return failed.load() || (control.cancel && control.cancel->load()); };
-    const auto work = [&] {
-        while (!stop()) {
-            const size_t n = next.fetch_add(1);
-            if (n >= todo.size()) return;
-            const ArcSweepItem& item = sweep.items[todo[n]];
-            try {
-                ResultRecord record = RunArcItem(sweep.source.set.tasks[static_cast<size_t>(item.task)], item.test,
-                                                 settings, sweep.spec.params, model);
-                record.run_id = run_id;
-                // A request that failed after the sweep was cancelled most likely failed
-                // because of it (Model::Cancel): not a finished item, the resume redoes it.
-                if (!record.error.empty() && control.cancel && control.cancel->load()) continue;
-                // False when another process resuming the same run stored it first.
-                const bool inserted = store.InsertResult(record);
-                std::lock_guard<std::mutex> lock(report_mutex);
-                if (inserted) {
-                    ++progress.done;
-                    if (record.correct.value_or(false)) ++progress.solved;
-                    if (!record.error.empty()) ++progress.errors;
-                    if (record.cached) ++progress.cached;
-                }
-                if (control.on_result) control.on_result(record);
-                if (control.on_progress) control.on_progress(progress);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(report_mutex);
-                if (!failure) failure = std::current_exception();
-                failed = true;
-            }
-        }
-    };
-    const size_t threads = std::min(todo.size(), static_cast<size_t>(std::max(1, control.concurrency)));
-    {
-        std::vector<std::jthread> workers;
-        for (size_t i = 1; i < threads; ++i) workers.emplace_back(work);
-        if (threads > 0) work();
+    try {
+        RunStoredItems(
+            run_id, todo,
+            [&](size_t i) {
+                const ArcSweepItem& item = sweep.items[i];
+                return RunArcItem(sweep.source.set.tasks[static_cast<size_t>(item.task)], item.test, settings,
+                                  sweep.spec.params, model);
+            },
+            &store, control, progress);
+    } catch (...) {
+        failure = std::current_exception();
     }
 
     const std::vector<ResultRecord> results = store.Results(run_id);

@@ -38,6 +38,7 @@
 #include "app/request_log.h"
 #include "app/store/caching_model.h"
 #include "app/store/experiment_store.h"
+#include "app/sweep/stored_items.h"
 #include "tasks/transform/arc_eval.h"
 
 namespace gpm {
@@ -97,26 +98,6 @@ ArcSweep CreateArcSweep(ExperimentStore& store, const ArcSweepSpec& spec);
 // Throws InputError when there is no such run or its tasks cannot be loaded.
 ArcSweep ReopenArcSweep(ExperimentStore& store, const std::string& run_id_or_last);
 
-struct SweepProgress {
-    int done = 0;  // finished items, stored earlier and now
-    int total = 0;
-    int solved = 0;   // finished items answered correctly
-    int resumed = 0;  // of done, found in the store when the sweep started
-    int cached = 0;   // of done now, answered from the completion cache
-    int errors = 0;   // finished items whose model call failed
-};
-
-struct SweepControl {
-    int concurrency = 1;
-    // Checked before each item starts; items in flight finish and are stored. To end
-    // the requests in flight too, call Model::Cancel() after setting it: items that
-    // fail once the flag is set are not stored (a resume runs them again).
-    const std::atomic<bool>* cancel = nullptr;
-    // Called after each item is stored, on the worker that ran it, one call at a time.
-    std::function<void(const SweepProgress&)> on_progress;
-    std::function<void(const ResultRecord&)> on_result;
-};
-
 struct ArcSweepOutcome {
     // Every task with a finished test input, in source order, tests by index.
     std::vector<ArcTaskResult> tasks;
@@ -155,6 +136,9 @@ public:
     static std::unique_ptr<SweepModelChain> Create(const ModelSpec& spec, ExperimentStore& store, CachePolicy policy,
                                                    std::string* error, std::shared_ptr<RequestLog> log = nullptr);
     Model& Get() { return m_logged ? *m_logged : *m_cache; }
+    // The model itself, under the lock, cache and log: to set its limits before a
+    // sweep starts (e.g. builtin:pcfg-search's step budget).
+    Model& Base() { return *m_layers.front(); }
     CachingModel& Cache() { return *m_cache; }
 
 private:

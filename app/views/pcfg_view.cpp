@@ -215,8 +215,9 @@ void ComparedChips(const std::vector<int>& predicted, const std::vector<int>& tr
     }
 }
 
-// "correct", "2 of 9 wrong", "wrong length: ...", "could not decode: ...".
-std::string Verdict(const PcfgTaskResult& r, bool* good) {
+}  // namespace
+
+std::string PcfgVerdict(const PcfgTaskResult& r, bool* good) {
     *good = false;
     if (!r.completion.error.empty()) return "model error: " + r.completion.error;
     if (!r.prediction) return "could not decode: " + r.decode_error;
@@ -237,6 +238,8 @@ std::string Verdict(const PcfgTaskResult& r, bool* good) {
     if (r.completion.finish_reason == "fallback") verdict += " (no rule fitted: the n-gram fallback answered)";
     return verdict;
 }
+
+namespace {
 
 void Wrapped(const ImVec4& colour, const std::string& text) {
     ImGui::PushTextWrapPos(0);
@@ -393,7 +396,7 @@ void PcfgView::Predict(Workbench& wb) {
             m_result = RunPcfgTask(m_task, m_settings, *model, params);
             m_result_model = m_job_model;
             bool good = false;
-            wb.SetStatus(m_task.Id() + ": " + Verdict(*m_result, &good) + " (" + m_result_model + ")");
+            wb.SetStatus(m_task.Id() + ": " + PcfgVerdict(*m_result, &good) + " (" + m_result_model + ")");
         } catch (const InputError& e) {
             wb.SetError(e.what());
         }
@@ -493,7 +496,7 @@ void PcfgView::DrawPrediction(Workbench& wb) {
         return;
     }
     bool good = false;
-    const std::string verdict = Verdict(*m_result, &good);
+    const std::string verdict = PcfgVerdict(*m_result, &good);
     ImGui::TextColored(ImVec4(0.34f, 0.66f, 1.0f, 1.0f), "%s", m_result_model.c_str());
     ImGui::SameLine();
     ImGui::PushTextWrapPos(0);
@@ -676,7 +679,7 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     else if (r.completion.text.empty()) ImGui::TextDisabled("(empty)");
     else Mono(wb, r.completion.text);
     bool good = false;
-    const std::string verdict = Verdict(r, &good);
+    const std::string verdict = PcfgVerdict(r, &good);
     ImGui::Separator();
     ImGui::TextDisabled("score");
     ImGui::SameLine();

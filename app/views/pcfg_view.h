@@ -36,6 +36,10 @@ std::string PcfgParamsProblem(const PcfgViewParams& params);
 // The alphabet spec of ParseAlphabetSpec: "paper", "random:7", ...
 std::string PcfgAlphabetSpec(const PcfgViewParams& params);
 
+// "correct", "2 of 9 wrong", "wrong length: ...", "could not decode: ..."; *good
+// when correct.
+std::string PcfgVerdict(const PcfgTaskResult& result, bool* good);
+
 class PcfgView : public View {
 public:
     PcfgView();
@@ -53,6 +57,13 @@ public:
     void OnSceneOpened(Workbench& wb) override;
     std::string TextToDraw() const override;
     void Predict(Workbench& wb) override;
+
+    // Shows this task (the sweep view's "Open in PCFG view"); an invalid choice
+    // shows its problem in place, like one typed into the inspector.
+    void Show(const PcfgViewParams& params) {
+        m_result.reset();
+        Choose(params);
+    }
 
     // For tests.
     const PcfgViewParams& Params() const { return m_params; }

@@ -14,6 +14,7 @@
 // Every sample of a request gets the same answer. Complete() keeps no state between
 // requests, so one instance may serve several threads once its limits are set. To
 // show the program found, call SearchPcfgProgram on the task directly.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,17 @@ class PcfgSearchModel : public Model {
 public:
     static constexpr const char* kName = "builtin:pcfg-search";
     static constexpr double kDefaultBudgetMs = 200.0;
+    // Sweeps (`gpm eval pcfg`, the PCFG sweep view) stop after this many search
+    // steps instead of the time budget, so that the same sweep gives the same table
+    // under any load. A release build takes 100..350 ms for that many on k = 32,
+    // w >= 7, and finds about as many programs on the paper's grid as with the time
+    // budget (measured on 20 tasks a cell).
+    static constexpr std::int64_t kSweepSteps = 50000;
+    // These limits: no time budget, kSweepSteps steps.
+    void UseSweepLimits() {
+        m_limits.time_budget_ms = 0;
+        m_limits.max_expansions = kSweepSteps;
+    }
 
     PcfgSearchModel() { m_limits.time_budget_ms = kDefaultBudgetMs; }
     explicit PcfgSearchModel(const PcfgSearchLimits& limits) : m_limits(limits) {}

@@ -1,0 +1,55 @@
+#include "app/sweep/stored_items.h"
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace gpm {
+
+void RunStoredItems(const std::string& run_id, const std::vector<size_t>& todo,
+                    const std::function<ResultRecord(size_t)>& run_item, ExperimentStore* store,
+                    const SweepControl& control, SweepProgress& progress) {
+    std::mutex report_mutex;
+    std::atomic<size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::exception_ptr failure;
+    const auto cancelled = [&] { return control.cancel && control.cancel->load(); };
+    const auto work = [&] {
+        while (!failed.load() && !cancelled()) {
+            const size_t n = next.fetch_add(1);
+            if (n >= todo.size()) return;
+            try {
+                ResultRecord record = run_item(todo[n]);
+                record.run_id = run_id;
+                // A request that failed after the sweep was cancelled most likely failed
+                // because of it (Model::Cancel): not a finished item, the resume redoes it.
+                if (!record.error.empty() && cancelled()) continue;
+                // False when another process resuming the same run stored it first.
+                const bool inserted = store ? store->InsertResult(record) : true;
+                std::lock_guard<std::mutex> lock(report_mutex);
+                if (inserted) {
+                    ++progress.done;
+                    if (record.correct.value_or(false)) ++progress.solved;
+                    if (!record.error.empty()) ++progress.errors;
+                    if (record.cached) ++progress.cached;
+                }
+                if (control.on_result) control.on_result(record);
+                if (control.on_progress) control.on_progress(progress);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(report_mutex);
+                if (!failure) failure = std::current_exception();
+                failed = true;
+            }
+        }
+    };
+    const size_t threads = std::min(todo.size(), static_cast<size_t>(std::max(1, control.concurrency)));
+    {
+        std::vector<std::jthread> workers;
+        for (size_t i = 1; i < threads; ++i) workers.emplace_back(work);
+        if (threads > 0) work();
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace gpm
