@@ -108,7 +108,7 @@ void Workbench::DrawPopups() {
                                  {"F5, Ctrl+Enter", "predict the selected task"},
                                  {"T", "show or hide the expected answer"},
                                  {"Ctrl+E", "evaluate every task shown"},
-                                 {"Esc", "cancel a running evaluation"},
+                                 {"Esc", "cancel a running evaluation or sweep"},
                                  {"Ctrl+O / Ctrl+S", "open a scene / save the session"},
                                  {"Ctrl+Q", "quit (the session is saved)"}};
         if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_SizingFixedFit)) {

@@ -782,6 +782,8 @@ HeatmapResult PlotHeatmap(const char* id, ImVec2 size, const HeatmapSpec& spec) 
                 draw->AddText(ImVec2(a.x + (cw - ts.x) * 0.5f, a.y + (ch - ts.y) * 0.5f),
                               missing ? kDimTextColour : light ? IM_COL32(20, 20, 20, 255) : IM_COL32(245, 245, 245, 255), tmp);
             }
+            if (row == spec.selected_row && col == spec.selected_col)
+                draw->AddRect(ImVec2(a.x + 1, a.y + 1), b, IM_COL32(255, 255, 255, 255), 0.0f, 0, 2.0f);
         }
         const std::string label = row_label(row);
         const ImVec2 ts = ImGui::CalcTextSize(label.c_str());

@@ -127,6 +127,7 @@ struct HeatmapSpec {
     const char* scale_label = nullptr;                // e.g. "accuracy %"
     const char* format = "%.0f";
     bool reverse_scale = false;                       // low values bright (distances)
+    int selected_row = -1, selected_col = -1;         // outlined, e.g. the cell whose tasks are listed
 };
 struct HeatmapResult {
     bool hovered = false;

@@ -516,6 +516,13 @@ void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float h
     heat.col_title = "w";
     heat.scale_label = "solved %";
     heat.format = "%.0f";
+    if (m_cell_run == index)
+        for (size_t r = 0; r < rows; ++r)
+            for (size_t c = 0; c < cols; ++c)
+                if (spec.grid.ks[r] == m_cell_k && spec.grid.ws[c] == m_cell_w) {
+                    heat.selected_row = static_cast<int>(r);
+                    heat.selected_col = static_cast<int>(c);
+                }
     const float line = ImGui::GetTextLineHeightWithSpacing();
     const float table_h = line * (static_cast<float>(rows) + 1.6f);  // with its header row
     const float heat_h = std::clamp(ImGui::GetContentRegionAvail().y - table_h - line, line * 6.0f,
@@ -856,6 +863,12 @@ void PcfgSweepView::LoadState(JsonFields& f) {
             if (run.model.rfind("builtin:", 0) != 0)
                 throw InputError(r.Path("model") + ": expected a built-in model (builtin:NAME), got \"" + run.model +
                                  "\"; run server models from the window");
+            const std::vector<std::string> known = KnownModelNames();
+            if (std::find(known.begin(), known.end(), run.model) == known.end()) {
+                std::string names;
+                for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+                throw InputError(r.Path("model") + ": no built-in model \"" + run.model + "\"; expected one of " + names);
+            }
             run.alphabet = AlphabetName(r, "digits");
             run.random_seed = static_cast<std::uint64_t>(r.Integer("random_seed", 0, 0, kMaxSeed));
             run.alphabet_count = static_cast<int>(r.Integer("alphabets", 1, 1, kPcfgMaxAlphabets));

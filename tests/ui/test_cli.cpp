@@ -132,3 +132,26 @@ TEST_CASE("--alphabet: a preset changes the prompt of eval arc and snapshot; a b
         CHECK(Lines(r.output) == 1);
     }
 }
+
+TEST_CASE("snapshot --view pcfg-sweep renders; a scene's bad sweep field exits 2 naming it") {
+    const auto dir = std::filesystem::path(GPM_BINARY_DIR) / "test-scratch" / "cli";
+    std::filesystem::create_directories(dir);
+    const std::string png = (dir / "pcfg-sweep.png").string();
+    std::filesystem::remove(png);
+    // Without a scene the view lists the store's runs: an empty store of its own.
+    const std::string store = (dir / "pcfg-sweep-store.sqlite").string();
+    std::filesystem::remove(store);
+    setenv("GPM_STORE", store.c_str(), 1);
+    Result r = Run("snapshot --view pcfg-sweep --out " + png + " --size 640x400");
+    CHECK(r.code == 0);
+    CHECK(std::filesystem::file_size(png) > 1000);
+
+    const std::string scene = (dir / "sweep.json").string();
+    FILE* f = fopen(scene.c_str(), "w");
+    fputs("{\"gpm_scene\": 1, \"view\": \"pcfg-sweep\", \"pcfg-sweep\": {\"runs\": [{\"model\": \"builtin:nope\"}]}}", f);
+    fclose(f);
+    r = Run("snapshot --scene " + scene + " --out " + png);
+    CHECK(r.code == 2);
+    CHECK(Lines(r.output) == 1);
+    CHECK(r.output.find("builtin:nope") != std::string::npos);
+}

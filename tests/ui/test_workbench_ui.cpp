@@ -13,6 +13,7 @@
 #include "app/scene.h"
 #include "tests/ui/ui_driver.h"
 
+using gpm::testing::FreshStore;
 using gpm::testing::UiDriver;
 
 TEST_CASE("clicking a task in the navigator shows it on the canvas") {
@@ -97,13 +98,6 @@ TEST_CASE("opening a bad scene shows the error and keeps the state") {
 
 namespace {
 // A fresh experiment store for one test, so runs and cache start empty.
-std::string FreshStore(const char* name) {
-    const std::string path = std::string(GPM_BINARY_DIR) + "/" + name + ".sqlite";
-    for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path + suffix).c_str());
-    setenv("GPM_STORE", path.c_str(), 1);
-    return path;
-}
-
 void WaitForJob(UiDriver& ui) {
     for (int i = 0; i < 2000 && ui.wb->JobRunning(); ++i) ui.Frame();
     ui.Frame();

@@ -4,6 +4,8 @@
 // Widgets are found by the names they record in the test item registry.
 #include <doctest/doctest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -15,6 +17,14 @@
 namespace gpm::testing {
 
 inline std::string DemoDir() { return std::string(GPM_SOURCE_DIR) + "/assets/demo/arc"; }
+
+// An empty experiment store for the window's sweeps ($GPM_STORE); its path.
+inline std::string FreshStore(const char* name) {
+    const std::string path = std::string(GPM_BINARY_DIR) + "/" + name + ".sqlite";
+    for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path + suffix).c_str());
+    setenv("GPM_STORE", path.c_str(), 1);
+    return path;
+}
 
 class UiDriver {
 public:
