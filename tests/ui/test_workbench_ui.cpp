@@ -163,6 +163,14 @@ TEST_CASE("a small window keeps every panel on screen") {
     UiDriver ui({}, {700, 450});
     const auto& layout = ui.wb->State().layout;
     CHECK(layout.navigator_width + layout.inspector_width <= 700 - 200);
+    ui.Click("nav/task/fill_rows");
+    CHECK(ui.wb->SelectedTask()->id == "fill_rows");
+    // The last task is below the fold at this height: the wheel brings it up.
+    ui.IO().MousePos = ui.Where("nav/task/corners");
+    ui.IO().MouseWheel = -10.0f;
+    ui.Frame();
+    ui.IO().MouseWheel = 0.0f;
+    ui.Frame();
     ui.Click("nav/task/recolor");
     CHECK(ui.wb->SelectedTask()->id == "recolor");
 }
