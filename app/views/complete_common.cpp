@@ -375,7 +375,9 @@ namespace {
 constexpr size_t kShownPrompt = 20000;  // characters of a prompt the pane draws
 constexpr size_t kShownCompletion = 4000;
 
-void Mono(Workbench& wb, const char* text, const char* end) {
+}  // namespace
+
+void MonoText(Workbench& wb, const char* text, const char* end) {
     if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
     ImGui::PushTextWrapPos(0);
     ImGui::TextUnformatted(text, end);
@@ -383,7 +385,11 @@ void Mono(Workbench& wb, const char* text, const char* end) {
     if (wb.Fonts().mono) ImGui::PopFont();
 }
 
-}  // namespace
+void WrappedText(const ImVec4& colour, const std::string& text) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextColored(colour, "%s", text.c_str());
+    ImGui::PopTextWrapPos();
+}
 
 void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt, const std::vector<TrialResult>& trials,
                 const std::string& model, int& selected, int prompt_tokens) {
@@ -400,7 +406,7 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
                         prompt_tokens >= 0 ? prompt_tokens : ApproximateTokenCount(prompt));
     ImGui::BeginChild("##prompt_text", ImVec2(0, 0), true);
     const size_t shown = std::min(prompt.size(), kShownPrompt);
-    Mono(wb, prompt.data(), prompt.data() + shown);
+    MonoText(wb, prompt.data(), prompt.data() + shown);
     if (shown < prompt.size())
         ImGui::TextColored(kAmber, "... showing the first %zu of %zu characters; Copy takes the whole prompt", shown,
                            prompt.size());
@@ -435,7 +441,7 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
             const std::string& text = t.completion.text;
             const size_t n = std::min(text.size(), kShownCompletion);
             if (text.empty()) ImGui::TextDisabled("(empty)");
-            else Mono(wb, text.data(), text.data() + n);
+            else MonoText(wb, text.data(), text.data() + n);
             if (n < text.size()) ImGui::TextDisabled("... %zu more characters", text.size() - n);
         }
         ImGui::PushTextWrapPos(0);

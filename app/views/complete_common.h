@@ -81,6 +81,13 @@ void TrialTable(const char* id, const std::vector<TrialResult>& trials, int& sel
 // "median DTW 12.3 (mean 13.1 ± 2.0 over 11 trials), 0.0% invalid" or "not run".
 std::string SummaryLine(const TrialSummary& summary);
 
+// ---- text ---------------------------------------------------------------------------
+// Wrapped text in the monospace font: prompts and completions.
+void MonoText(Workbench& wb, const char* text, const char* end);
+inline void MonoText(Workbench& wb, const std::string& text) { MonoText(wb, text.data(), text.data() + text.size()); }
+// Wrapped coloured text: errors and verdicts.
+void WrappedText(const ImVec4& colour, const std::string& text);
+
 // ---- the prompt pane ----------------------------------------------------------------
 // The exact prompt (long prompts shown in part; Copy takes all of it) beside the raw
 // completion of every trial with what the decoder made of it.

@@ -45,13 +45,6 @@ std::vector<PcfgCell> CellsOf(const std::vector<int>& ks, const std::vector<int>
     return PcfgSweepCells(grid);
 }
 
-const char* AlphabetTitle(const std::string& name) {
-    if (name == "spaced-digits") return "spaced digits";
-    if (name == "paper") return "paper (offence, Subject, ...)";
-    if (name == "random") return "random words";
-    return name.c_str();
-}
-
 std::string Percent(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.1f%%", v);
@@ -105,20 +98,6 @@ std::string RunState(const PcfgSweepView::Shown& s) {
     else if (s.status == kRunRunning) state = "running " + std::to_string(total ? 100 * DoneCount(s) / total : 0) + "%";
     else state = "cancelled at " + WithCommas(DoneCount(s)) + " of " + WithCommas(total);
     return s.stored ? state : state + ", from the scene (not stored)";
-}
-
-void Mono(Workbench& wb, const std::string& text) {
-    if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
-    ImGui::PushTextWrapPos(0);
-    ImGui::TextUnformatted(text.c_str(), text.c_str() + text.size());
-    ImGui::PopTextWrapPos();
-    if (wb.Fonts().mono) ImGui::PopFont();
-}
-
-void Wrapped(const ImVec4& colour, const std::string& text) {
-    ImGui::PushTextWrapPos(0);
-    ImGui::TextColored(colour, "%s", text.c_str());
-    ImGui::PopTextWrapPos();
 }
 
 // The model a sweep's worker or a scene asks; builtin:pcfg-search counts search steps
@@ -621,7 +600,7 @@ void PcfgSweepView::DrawInspector(Workbench& wb) {
                 m_grid_error = e.what();  // the last valid grid stays
             }
         }
-        if (!m_grid_error.empty()) Wrapped(kRed, m_grid_error);
+        if (!m_grid_error.empty()) complete_ui::WrappedText(kRed, m_grid_error);
         complete_ui::IntField("tasks a cell", m_params.tasks_per_cell, 1, kMaxTasksPerCell);
         complete_ui::IntField("examples", m_params.examples, 0, kMaxExamples);
         complete_ui::FieldLabel("seed");
@@ -633,9 +612,9 @@ void PcfgSweepView::DrawInspector(Workbench& wb) {
     }
     if (ImGui::CollapsingHeader("Alphabet", open)) {
         complete_ui::FieldLabel("alphabet");
-        if (ImGui::BeginCombo("##alphabet", AlphabetTitle(m_params.alphabet))) {
+        if (ImGui::BeginCombo("##alphabet", PcfgAlphabetTitle(m_params.alphabet))) {
             for (const std::string& name : PcfgViewAlphabets())
-                if (ImGui::Selectable(AlphabetTitle(name), name == m_params.alphabet)) m_params.alphabet = name;
+                if (ImGui::Selectable(PcfgAlphabetTitle(name), name == m_params.alphabet)) m_params.alphabet = name;
             ImGui::EndCombo();
         }
         widgets::RecordItem("pcfg-sweep/alphabet");
@@ -768,16 +747,16 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
     ImGui::TextDisabled("program");
     ImGui::SameLine();
-    Mono(wb, r->program);
+    complete_ui::MonoText(wb, r->program);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
     if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(r->prompt.c_str());
-    Mono(wb, r->prompt);
+    complete_ui::MonoText(wb, r->prompt);
     ImGui::Separator();
     ImGui::TextDisabled("COMPLETION");
-    if (!r->completion.error.empty()) Wrapped(kRed, "model error: " + r->completion.error);
+    if (!r->completion.error.empty()) complete_ui::WrappedText(kRed, "model error: " + r->completion.error);
     else if (r->completion.text.empty()) ImGui::TextDisabled("(empty%s)", r->completion.finish_reason == "no_program" ? ": no program found" : "");
-    else Mono(wb, r->completion.text);
+    else complete_ui::MonoText(wb, r->completion.text);
     ImGui::TextDisabled("finish %s, %.1f ms%s", r->completion.finish_reason.empty() ? "-" : r->completion.finish_reason.c_str(),
                         r->completion.latency_ms, r->completion.cached ? ", from the cache" : "");
     ImGui::EndChild();

@@ -47,16 +47,12 @@ const std::vector<std::string>& PcfgViewAlphabets() {
     return names;
 }
 
-namespace {
-
-const char* AlphabetTitle(const std::string& name) {
+const char* PcfgAlphabetTitle(const std::string& name) {
     if (name == "spaced-digits") return "spaced digits";
     if (name == "paper") return "paper (offence, Subject, ...)";
     if (name == "random") return "random words";
     return name.c_str();
 }
-
-}  // namespace
 
 std::string PcfgParamsProblem(const PcfgViewParams& p) {
     if (p.k < 1 || p.k > kMaxK) return "k must be 1.." + std::to_string(kMaxK) + " (got " + std::to_string(p.k) + ")";
@@ -240,20 +236,6 @@ std::string PcfgVerdict(const PcfgTaskResult& r, bool* good) {
 }
 
 namespace {
-
-void Wrapped(const ImVec4& colour, const std::string& text) {
-    ImGui::PushTextWrapPos(0);
-    ImGui::TextColored(colour, "%s", text.c_str());
-    ImGui::PopTextWrapPos();
-}
-
-void Mono(Workbench& wb, const std::string& text) {
-    if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
-    ImGui::PushTextWrapPos(0);
-    ImGui::TextUnformatted(text.c_str(), text.c_str() + text.size());
-    ImGui::PopTextWrapPos();
-    if (wb.Fonts().mono) ImGui::PopFont();
-}
 
 // Dimmed text after the previous item, or a new line when this one has no room for
 // it (a narrow pane would clip it mid-word); true when it was drawn.
@@ -472,7 +454,7 @@ void PcfgView::DrawCanvas(Workbench& wb) {
     if (complete_ui::RunButton("pcfg/predict", m_job.Running(), &cancel, "Predict (F5)")) Predict(wb);
     if (cancel) CancelPrediction();
     if (!m_error.empty()) {
-        Wrapped(kRed, m_error);
+        complete_ui::WrappedText(kRed, m_error);
         return;
     }
 
@@ -613,9 +595,9 @@ void PcfgView::DrawInspector(Workbench& wb) {
     }
     if (ImGui::CollapsingHeader("Alphabet", open)) {
         complete_ui::FieldLabel("preset");
-        if (ImGui::BeginCombo("##alphabet", AlphabetTitle(m_edit.alphabet))) {
+        if (ImGui::BeginCombo("##alphabet", PcfgAlphabetTitle(m_edit.alphabet))) {
             for (const std::string& name : PcfgViewAlphabets())
-                if (ImGui::Selectable(AlphabetTitle(name), name == m_edit.alphabet)) m_edit.alphabet = name;
+                if (ImGui::Selectable(PcfgAlphabetTitle(name), name == m_edit.alphabet)) m_edit.alphabet = name;
             ImGui::EndCombo();
         }
         widgets::RecordItem("pcfg/alphabet");
@@ -626,12 +608,12 @@ void PcfgView::DrawInspector(Workbench& wb) {
         m_params = m_edit;
         Refresh();
     } else {
-        Wrapped(kRed, problem);
+        complete_ui::WrappedText(kRed, problem);
         char kept[96];
         std::snprintf(kept, sizeof kept, "still showing k %d, w %d", m_params.k, m_params.w);
         ImGui::TextDisabled("%s", kept);
     }
-    if (!m_warnings.empty()) Wrapped(kAmber, m_warnings);
+    if (!m_warnings.empty()) complete_ui::WrappedText(kAmber, m_warnings);
     if (m_error.empty()) {
         // Which token each symbol (chip colour) stands for, unless it is the digit itself.
         std::string tokens;
@@ -641,7 +623,7 @@ void PcfgView::DrawInspector(Workbench& wb) {
             digits &= text == std::to_string(s);
             tokens += (s ? ", " : "") + std::to_string(s) + ": " + text;
         }
-        if (!digits) Wrapped(ImGui::GetStyle().Colors[ImGuiCol_TextDisabled], tokens);
+        if (!digits) complete_ui::WrappedText(ImGui::GetStyle().Colors[ImGuiCol_TextDisabled], tokens);
     }
     if (ImGui::CollapsingHeader("Model", open)) DrawModelSettings(wb);
 }
@@ -659,7 +641,7 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     widgets::RecordItem("pcfg/copy");
     SameLineIfFits((std::to_string(m_prompt.size()) + " chars").c_str());
     ImGui::BeginChild("##pcfg_prompt_text", ImVec2(0, 0), true);
-    Mono(wb, m_prompt);
+    complete_ui::MonoText(wb, m_prompt);
     widgets::RecordItem("pcfg/prompt");
     ImGui::EndChild();
     ImGui::EndChild();
@@ -675,9 +657,9 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     SameLineIfFits(("from " + m_result_model).c_str());
     ImGui::BeginChild("##pcfg_completion_text", ImVec2(0, 0), true);
     const PcfgTaskResult& r = *m_result;
-    if (!r.completion.error.empty()) Wrapped(kRed, "model error: " + r.completion.error);
+    if (!r.completion.error.empty()) complete_ui::WrappedText(kRed, "model error: " + r.completion.error);
     else if (r.completion.text.empty()) ImGui::TextDisabled("(empty)");
-    else Mono(wb, r.completion.text);
+    else complete_ui::MonoText(wb, r.completion.text);
     bool good = false;
     const std::string verdict = PcfgVerdict(r, &good);
     ImGui::Separator();

@@ -31,6 +31,8 @@ struct PcfgViewParams {
 
 // The alphabet presets the view offers: digits, spaced-digits, letters, paper, random.
 const std::vector<std::string>& PcfgViewAlphabets();
+// How the alphabet menus name a preset: "spaced digits", "paper (offence, Subject, ...)".
+const char* PcfgAlphabetTitle(const std::string& name);
 // "" when the parameters make a task, else why not ("w must be below k ...").
 std::string PcfgParamsProblem(const PcfgViewParams& params);
 // The alphabet spec of ParseAlphabetSpec: "paper", "random:7", ...
