@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -18,6 +17,7 @@
 
 #include "app/atomic_file.h"
 #include "app/commands.h"
+#include "app/interrupt.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/sweep/context_budget.h"
@@ -28,16 +28,6 @@
 
 namespace gpm {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-void OnInterrupt(int) {
-    g_interrupted = true;
-    // A second Ctrl+C ends the process at once.
-    std::signal(SIGINT, SIG_DFL);
-    static const char kMessage[] = "\ngpm eval arc: stopping after the requests in flight (Ctrl+C again to quit now)\n";
-    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-}
 
 int BadInput(const std::string& message) {
     std::fprintf(stderr, "gpm eval arc: %s\n", message.c_str());
@@ -205,23 +195,20 @@ int RunEvalArc(const EvalArcOptions& o) {
 
     SweepControl control;
     control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(model_spec);
-    control.cancel = &g_interrupted;
+    control.cancel = &InterruptScope::Flag();
     ProgressLine progress(o.quiet);
     control.on_progress = [&](const SweepProgress& p) { progress.Report(p); };
 
-    g_interrupted = false;
-    auto previous = std::signal(SIGINT, OnInterrupt);
     const auto start = std::chrono::steady_clock::now();
     ArcSweepOutcome outcome;
     try {
+        InterruptScope interrupt("gpm eval arc");
         outcome = RunArcSweep(sweep, model, *store, control);
     } catch (const std::exception& e) {
-        std::signal(SIGINT, previous);
         progress.Clear();
         std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
         return kExitFailure;
     }
-    std::signal(SIGINT, previous);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.Clear();
 

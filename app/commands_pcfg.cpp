@@ -13,12 +13,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "app/interrupt.h"
 #include "app/model_factory.h"
+#include "app/store/experiment_store.h"
+#include "app/sweep/arc_sweep.h"
 #include "app/sweep/pcfg_sweep.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_pcfg_search.h"
@@ -41,7 +45,12 @@ struct PcfgCliOptions {
     unsigned long long seed = 0;
     double temperature = 0.0;
     std::string base_url, endpoint = "completions", api_key_env = "OPENAI_API_KEY";
+    int concurrency = 0;     // 0 = 1 for built-ins, the model's default for servers
+    std::string store;       // "" = $GPM_STORE or the default path
+    std::string resume;      // a PCFG run id or "last"
+    bool no_cache = false;
     bool quiet = false;
+    std::vector<std::string> given;  // the options on the command line ("--k", ...)
 };
 
 constexpr const char* kFormat = "paper";
@@ -54,6 +63,7 @@ constexpr int kMaxAlphabets = kPcfgMaxAlphabets;
 struct PcfgPlan {
     PcfgSweepOptions sweep;
     std::vector<Alphabet> alphabets;
+    std::vector<std::string> specs;  // as given: "paper", "random:3", a file
     bool spread = false;  // --alphabets: print mean ± sd over the alphabets
 };
 
@@ -128,22 +138,25 @@ PcfgPlan MakePlan(const PcfgCliOptions& o) {
     const int symbols = plan.sweep.task.symbols;
     if (o.alphabets.empty()) {
         plan.alphabets.push_back(UsableAlphabet(o.alphabet, "--alphabet", symbols));
+        plan.specs.push_back(o.alphabet == "spaced" ? "spaced-digits" : o.alphabet);
         return plan;
     }
     plan.spread = true;
     const int count = ParseAlphabetCount(o.alphabets);
-    for (int i = 0; i < count; ++i)
-        plan.alphabets.push_back(UsableAlphabet("random:" + std::to_string(o.seed + static_cast<unsigned>(i)),
-                                                "--alphabets", symbols));
+    for (int i = 0; i < count; ++i) {
+        plan.specs.push_back("random:" + std::to_string(o.seed + static_cast<unsigned>(i)));
+        plan.alphabets.push_back(UsableAlphabet(plan.specs.back(), "--alphabets", symbols));
+    }
     return plan;
 }
 
 // ---- models ----------------------------------------------------------------------
 
-// Every model, created before any task runs so a bad name stops the command at once.
-std::vector<std::unique_ptr<Model>> Models(const PcfgCliOptions& o) {
+// Every model's spec, each made once before any task runs so that a bad name stops
+// the command at once.
+std::vector<ModelSpec> ModelSpecs(const PcfgCliOptions& o) {
     if (o.models.empty()) throw InputError("--model: give at least one model name");
-    std::vector<std::unique_ptr<Model>> models;
+    std::vector<ModelSpec> specs;
     for (const std::string& name : o.models) {
         ModelSpec spec;
         spec.name = name;
@@ -151,13 +164,10 @@ std::vector<std::unique_ptr<Model>> Models(const PcfgCliOptions& o) {
         spec.endpoint = o.endpoint;
         spec.api_key_env = o.api_key_env;
         std::string error;
-        auto model = CreateModel(spec, &error);
-        if (!model) throw InputError("--model: " + error);
-        // The same command prints the same table on a busy machine.
-        if (auto* search = dynamic_cast<PcfgSearchModel*>(model.get())) search->UseSweepLimits();
-        models.push_back(std::move(model));
+        if (!CreateModel(spec, &error)) throw InputError("--model: " + error);
+        specs.push_back(spec);
     }
-    return models;
+    return specs;
 }
 
 // ---- progress line ---------------------------------------------------------------
@@ -166,12 +176,12 @@ std::vector<std::unique_ptr<Model>> Models(const PcfgCliOptions& o) {
 class Progress {
 public:
     explicit Progress(bool quiet) : m_on(!quiet && isatty(fileno(stderr))) {}
-    void Show(const std::string& label, int done, int total, const PcfgTask& task) {
+    void Show(const std::string& label, int done, int total) {
         if (!m_on) return;
         const auto now = std::chrono::steady_clock::now();
         if (done < total && now - m_last < std::chrono::milliseconds(100)) return;
         m_last = now;
-        const int width = std::fprintf(stderr, "\r%s: task %d of %d (k %d, w %d)   ", label.c_str(), done, total, task.k, task.w);
+        const int width = std::fprintf(stderr, "\r%s: task %d of %d   ", label.c_str(), done, total);
         m_width = std::max(m_width, width);
     }
     void Clear() {
@@ -205,14 +215,14 @@ struct Tally {
     int tasks = 0, solved = 0, model_errors = 0, undecodable = 0, no_program = 0;
     std::string first_error;  // says why, e.g. a server that cannot be reached
 
-    void Add(const PcfgTaskResult& r) {
+    void Add(const ResultRecord& r) {
         ++tasks;
-        solved += r.correct;
+        solved += r.correct.value_or(false);
         // builtin:pcfg-search's empty "no_program" answer is not a decoding failure.
-        if (r.completion.finish_reason == "no_program") {
+        if (r.finish_reason == "no_program") {
             ++no_program;
-        } else if (!r.completion.error.empty()) {
-            if (model_errors++ == 0) first_error = r.completion.error;
+        } else if (!r.error.empty()) {
+            if (model_errors++ == 0) first_error = r.error;
         } else if (!r.decode_error.empty()) {
             ++undecodable;
         }
@@ -245,40 +255,19 @@ void PrintModelResult(const std::string& name, const std::vector<PcfgSummary>& r
 
 // ---- running a model -------------------------------------------------------------
 
-// One summary per alphabet, the same tasks under each.
-std::vector<PcfgSummary> RunModel(Model& model, const PcfgPlan& plan, const CompletionRequest& params,
-                                  Progress& progress, Tally& tally) {
-    const int total = static_cast<int>(PcfgSweepCells(plan.sweep).size()) * plan.sweep.tasks_per_cell;
-    std::vector<PcfgSummary> runs;
-    for (size_t a = 0; a < plan.alphabets.size(); ++a) {
-        std::string label = model.Name();
-        if (plan.alphabets.size() > 1)
-            label += " (alphabet " + std::to_string(a + 1) + " of " + std::to_string(plan.alphabets.size()) + ")";
-        const PcfgPromptSettings settings{kFormat, plan.alphabets[a]};
-        int done = 0;
-        runs.push_back(RunPcfgSweep(plan.sweep, settings, model, params, [&](const PcfgTask& task, const PcfgTaskResult& r) {
-            tally.Add(r);
-            progress.Show(label, ++done, total, task);
-            return true;
-        }));
-    }
-    progress.Clear();
-    return runs;
-}
-
-void PrintHeader(const PcfgCliOptions& o, const PcfgPlan& plan) {
+void PrintHeader(const PcfgPlan& plan) {
     const PcfgSweepOptions& s = plan.sweep;
     const size_t cells = PcfgSweepCells(s).size();
     const auto plural = [](long long n) { return n == 1 ? "" : "s"; };
     std::printf("PCFG benchmark: %zu cell%s (k %s x w %s, w < k), %d task%s a cell (seeds %llu..%llu), %d example%s, format %s\n",
                 cells, plural(static_cast<long long>(cells)), Join(s.ks).c_str(), Join(s.ws).c_str(), s.tasks_per_cell,
-                plural(s.tasks_per_cell), o.seed, o.seed + static_cast<unsigned>(s.tasks_per_cell - 1), s.task.examples,
+                plural(s.tasks_per_cell), static_cast<unsigned long long>(s.first_seed),
+                static_cast<unsigned long long>(s.first_seed + static_cast<unsigned>(s.tasks_per_cell - 1)), s.task.examples,
                 plural(s.task.examples), kFormat);
     if (plan.spread) std::printf("%zu random alphabets (words of the dictionary):\n", plan.alphabets.size());
     for (size_t i = 0; i < plan.alphabets.size(); ++i) {
         // The tokens as well as the name: a file's name does not say what is in it.
-        std::printf("%s%s:", plan.spread ? "  " : "alphabet ",
-                    plan.spread ? plan.alphabets[i].Name().c_str() : o.alphabet.c_str());
+        std::printf("%s%s:", plan.spread ? "  " : "alphabet ", plan.specs[i].c_str());
         for (int symbol = 0; symbol < s.task.symbols; ++symbol)
             std::printf(" %s", QuoteToken(plan.alphabets[i].Token(symbol)).c_str());
         std::printf("\n");
@@ -288,42 +277,145 @@ void PrintHeader(const PcfgCliOptions& o, const PcfgPlan& plan) {
 
 // ---- RunEvalPcfg -----------------------------------------------------------------
 
-int RunEvalPcfg(const PcfgCliOptions& o) {
+// The plan a stored run was made with (for --resume).
+PcfgPlan PlanOf(const PcfgRun& run) {
+    PcfgPlan plan;
+    plan.sweep = run.spec.grid;
+    plan.alphabets = run.alphabets;
+    plan.specs = run.spec.alphabets;
+    plan.spread = run.alphabets.size() > 1;
+    return plan;
+}
+
+bool Given(const PcfgCliOptions& o, const char* option) {
+    return std::find(o.given.begin(), o.given.end(), option) != o.given.end();
+}
+
+// The stored run of one model: new (planned from the options) or reopened.
+struct ModelRun {
+    PcfgRun run;
+    std::vector<ResultRecord> stored;  // results it had before this command
+};
+
+// Runs one model's run to its end (or to Ctrl+C); false when the store failed.
+bool RunOne(ModelRun& m, const PcfgCliOptions& o, ExperimentStore& store, const PcfgPlan& plan, int* code) {
+    ModelSpec spec = m.run.spec.model;
+    spec.api_key_env = o.api_key_env;
+    if (o.concurrency > 0) spec.concurrency = o.concurrency;
+    std::string error;
+    auto chain = SweepModelChain::Create(spec, store, o.no_cache ? CachePolicy::Off : CachePolicy::Auto, &error);
+    if (!chain) throw InputError("--model: " + error);
+    // The same command prints the same table on a busy machine.
+    if (auto* search = dynamic_cast<PcfgSearchModel*>(&chain->Base())) search->UseSweepLimits();
+
+    SweepControl control;
+    control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(spec);
+    control.cancel = &InterruptScope::Flag();
+    Progress progress(o.quiet);
+    int done = static_cast<int>(m.stored.size());
+    const std::string label = spec.name + (plan.spread ? " (" + std::to_string(plan.alphabets.size()) + " alphabets)" : "");
+    control.on_result = [&](const ResultRecord&) { progress.Show(label, ++done, m.run.Total()); };
+    std::string status;
     try {
-        const PcfgPlan plan = MakePlan(o);
-        auto models = Models(o);
-        PrintHeader(o, plan);
-        CompletionRequest params;
-        params.temperature = o.temperature;
-        params.seed = o.seed;
-        Progress progress(o.quiet);
+        InterruptScope interrupt("gpm eval pcfg");
+        status = RunPcfgRun(m.run, chain->Get(), &store, control, m.stored);
+    } catch (const std::exception& e) {
+        progress.Clear();
+        std::fprintf(stderr, "gpm eval pcfg: %s\n", e.what());
+        *code = kExitFailure;
+        return false;
+    }
+    progress.Clear();
+
+    const std::vector<ResultRecord> results = store.Results(m.run.run.id);
+    Tally tally;
+    for (const ResultRecord& r : results) tally.Add(r);
+    PrintModelResult(spec.name, SummarizePcfgRun(m.run, results), tally, plan);
+    std::printf("stored: run %s (%s, %d of %d tasks) in %s\n", m.run.run.id.c_str(), status.c_str(),
+                static_cast<int>(results.size()), m.run.Total(), store.Path().c_str());
+    if (chain->Cache().Hits() > 0 || !m.stored.empty())
+        std::printf("from earlier attempts %zu   from the cache %d\n", m.stored.size(), chain->Cache().Hits());
+    std::fflush(stdout);
+    if (tally.model_errors > 0)
+        std::fprintf(stderr, "gpm eval pcfg: %s: %d model errors, the first: %s\n", spec.name.c_str(), tally.model_errors,
+                     tally.first_error.c_str());
+    // A model whose every task failed makes the command fail: its table is not a result.
+    if (tally.tasks > 0 && tally.model_errors == tally.tasks && *code == kExitOk) *code = kExitFailure;
+    if (status == kRunCancelled) {
+        std::printf("cancelled after %zu of %d tasks; go on with: gpm eval pcfg --resume %s%s%s\n", results.size(),
+                    m.run.Total(), m.run.run.id.c_str(), o.store.empty() ? "" : " --store ", o.store.c_str());
+        *code = kExitCancelled;
+        return false;
+    }
+    return true;
+}
+
+int RunEvalPcfg(const PcfgCliOptions& o) {
+    std::unique_ptr<ExperimentStore> store;
+    try {
+        store = std::make_unique<ExperimentStore>(ResolveStorePath(o.store));
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "gpm eval pcfg: %s\n", e.what());
+        return o.store.empty() ? kExitFailure : kExitBadInput;
+    }
+    try {
+        PcfgPlan plan;
+        std::vector<ModelSpec> models;
+        std::optional<ModelRun> resumed;
+        if (!o.resume.empty()) {
+            // The run holds every setting; one given as well would be ignored or differ.
+            for (const char* option : {"--k", "--w", "--runs", "--examples", "--model", "--alphabet", "--alphabets",
+                                       "--seed", "--temperature", "--base-url", "--endpoint"})
+                if (Given(o, option))
+                    throw InputError(std::string("--resume takes its settings from the run: leave out ") + option);
+            const std::optional<RunRecord> record = store->FindRun(o.resume, "pcfg");
+            if (!record)
+                throw InputError(o.resume == "last" ? "--resume: no PCFG run in " + store->Path()
+                                                    : "--resume: no run \"" + o.resume + "\" in " + store->Path());
+            resumed = ModelRun{ReopenPcfgRun(*record), store->Results(record->id)};
+            plan = PlanOf(resumed->run);
+        } else {
+            plan = MakePlan(o);
+            models = ModelSpecs(o);
+        }
+        PrintHeader(plan);
         int code = kExitOk;
-        for (auto& model : models) {
-            Tally tally;
-            const std::vector<PcfgSummary> runs = RunModel(*model, plan, params, progress, tally);
-            PrintModelResult(model->Name(), runs, tally, plan);
-            std::fflush(stdout);
-            if (tally.model_errors > 0)
-                std::fprintf(stderr, "gpm eval pcfg: %s: %d model errors, the first: %s\n", model->Name().c_str(),
-                             tally.model_errors, tally.first_error.c_str());
-            // A model whose every task failed makes the command fail: its table is
-            // not a result.
-            if (tally.tasks > 0 && tally.model_errors == tally.tasks) code = kExitFailure;
-        }
-        bool first = true;
-        for (auto& model : models) {
-            if (!model->IsBaseline()) continue;
-            if (model->Name() == PcfgSearchModel::kName)
+        bool first_baseline = true;
+        const auto baseline_note = [&](const std::string& name) {
+            if (name.rfind("builtin:", 0) != 0) return;
+            if (name == PcfgSearchModel::kName)
                 std::printf("%s%s is a built-in baseline, not a language model (at most %lld search steps a task).\n",
-                            first ? "\n" : "", model->Name().c_str(), static_cast<long long>(PcfgSearchModel::kSweepSteps));
+                            first_baseline ? "\n" : "", name.c_str(), static_cast<long long>(PcfgSearchModel::kSweepSteps));
             else
-                std::printf("%s%s is a built-in baseline, not a language model.\n", first ? "\n" : "", model->Name().c_str());
-            first = false;
+                std::printf("%s%s is a built-in baseline, not a language model.\n", first_baseline ? "\n" : "", name.c_str());
+            first_baseline = false;
+        };
+        if (resumed) {
+            RunOne(*resumed, o, *store, plan, &code);
+            baseline_note(resumed->run.spec.model.name);
+            return code;
         }
+        std::vector<std::string> ran;
+        for (const ModelSpec& model : models) {
+            PcfgRunSpec spec;
+            spec.model = model;
+            spec.alphabets = plan.specs;
+            spec.grid = plan.sweep;
+            spec.params.temperature = o.temperature;
+            spec.params.seed = o.seed;
+            // Each run is stored as it starts, so that Ctrl+C leaves no empty runs behind.
+            ModelRun m{CreatePcfgRun(*store, spec), {}};
+            ran.push_back(model.name);
+            if (!RunOne(m, o, *store, plan, &code)) break;
+        }
+        for (const std::string& name : ran) baseline_note(name);
         return code;
     } catch (const InputError& e) {
         std::fprintf(stderr, "gpm eval pcfg: %s\n", e.what());
         return kExitBadInput;
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "gpm eval pcfg: %s\n", e.what());
+        return kExitFailure;
     }
 }
 
@@ -391,8 +483,20 @@ void AddPcfgCommands(CliHooks& hooks) {
     cmd->add_option("--base-url", o->base_url, "Server for openai: models, e.g. http://127.0.0.1:8080/v1");
     cmd->add_option("--endpoint", o->endpoint, "completions or chat")->capture_default_str()->check(CLI::IsMember({"completions", "chat"}));
     cmd->add_option("--api-key-env", o->api_key_env, "Variable holding the API key")->capture_default_str();
+    cmd->add_option("--concurrency", o->concurrency, "Requests in flight (default: 1 for built-ins, 8 for servers)")
+        ->check(CLI::Range(1, 256));
+    cmd->add_option("--store", o->store, "Experiment store (default: $GPM_STORE, else $XDG_DATA_HOME/gpm/experiments.sqlite)");
+    cmd->add_option("--resume", o->resume, "Continue PCFG run RUN (or the last one), skipping its stored tasks")
+        ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("expected a run id or last") : std::string(); },
+                               "RUN|last"));
+    cmd->add_flag("--no-cache", o->no_cache, "Neither read nor write the completion cache");
     cmd->add_flag("--quiet", o->quiet, "No progress line");
-    hooks.runners.emplace_back(cmd, [o] { return RunEvalPcfg(*o); });
+    hooks.runners.emplace_back(cmd, [o, cmd] {
+        o->given.clear();
+        for (const CLI::Option* option : cmd->get_options())
+            if (option->count() > 0 && !option->get_lnames().empty()) o->given.push_back("--" + option->get_lnames().front());
+        return RunEvalPcfg(*o);
+    });
 }
 
 }  // namespace gpm

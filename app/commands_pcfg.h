@@ -10,6 +10,12 @@
 //
 // Task i of a cell has seed --seed + i; random alphabet i of --alphabets is
 // random:(--seed + i). Bad values give one line on stderr and exit code 2.
+//
+// Each model's run goes into the experiment store task by task (app/sweep/
+// pcfg_sweep.h; "stored: run ID" after its table), so the window's PCFG sweep view
+// lists it, `gpm runs export` writes it, greedy answers asked again come from the
+// completion cache, and Ctrl+C stops cleanly (exit 130) with a run that
+// `--resume ID|last` finishes. Servers get --concurrency requests at once.
 #include <string>
 #include <vector>
 

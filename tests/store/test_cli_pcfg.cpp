@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/commands_pcfg.h"
+#include "app/sweep/pcfg_sweep.h"
 #include "store_test_support.h"
 
 using gpm::test::LineCount;
@@ -74,6 +75,15 @@ double AverageOf(const Table& table) {
     const std::string prefix = "average solve rate: ";
     REQUIRE(table.average.rfind(prefix, 0) == 0);
     return std::stod(table.average.substr(prefix.size()));
+}
+
+// The output without what differs between two runs of one command: the run id and
+// the cache line.
+std::string Tables(const std::string& out) {
+    std::string kept;
+    for (const std::string& line : Lines(out))
+        if (line.rfind("stored: run ", 0) != 0 && line.rfind("from earlier attempts", 0) != 0) kept += line + "\n";
+    return kept;
 }
 
 RunResult Pcfg(const std::vector<std::string>& args, const TempDir& dir) {
@@ -155,7 +165,8 @@ TEST_CASE("eval pcfg: the same command prints the same table; another seed draws
     const RunResult a = Pcfg(With(args, {"--seed", "3"}), dir), b = Pcfg(With(args, {"--seed", "3"}), dir);
     REQUIRE_MESSAGE(a.code == 0, a.err);
     REQUIRE(b.code == 0);
-    CHECK(a.out == b.out);
+    CHECK(Tables(a.out) == Tables(b.out));
+    CHECK(b.out.find("from the cache 140") != std::string::npos);  // greedy answers, asked again
     CHECK(a.out.find("seeds 3..12") != std::string::npos);
     // Another seed draws other tasks: builtin:identity's table moves.
     const RunResult c = Pcfg(With(args, {"--seed", "4"}), dir);
@@ -183,7 +194,7 @@ TEST_CASE("eval pcfg --alphabets random:3: mean ± sample sd of the three single
     const RunResult r = Pcfg(With(args, {"--alphabets", "random:3"}), dir);
     REQUIRE_MESSAGE(r.code == 0, r.err);
     for (const char* seed : {"random:5", "random:6", "random:7"}) CHECK(r.out.find(seed) != std::string::npos);
-    CHECK(Pcfg(With(args, {"--alphabets", "random:3"}), dir).out == r.out);
+    CHECK(Tables(Pcfg(With(args, {"--alphabets", "random:3"}), dir).out) == Tables(r.out));
 
     // The search reads symbols, not tokens: the same under every alphabet.
     const Table search = TableOf(r.out, "builtin:pcfg-search");
@@ -296,4 +307,75 @@ TEST_CASE("eval pcfg: FormatPcfgSpreadTable writes mean ± sample sd per cell, -
     CHECK(gpm::FormatMeanSd({1.0, 2.0, 3.0, 4.0}) == "2.5 ± 1.3");
     CHECK(gpm::FormatMeanSd({42.0}) == "42.0 ± 0.0");
     CHECK(gpm::FormatMeanSd({}) == "-");
+}
+
+TEST_CASE("eval pcfg: every model's run is stored and listed by gpm runs list") {
+    TempDir dir;
+    const RunResult r = Pcfg(With(kSmallGrid, {"--model", "builtin:identity,builtin:induction"}), dir);
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    gpm::ExperimentStore store((dir.Path() / "default-store.sqlite").string());
+    const std::vector<gpm::RunListing> runs = gpm::ListPcfgRuns(store);
+    REQUIRE(runs.size() == 2);
+    for (const gpm::RunListing& run : runs) {
+        CHECK(run.run.status == gpm::kRunFinished);
+        CHECK(run.stats.done == 6 * 20);
+        CHECK(r.out.find("stored: run " + run.run.id + " (finished, 120 of 120 tasks)") != std::string::npos);
+    }
+    const RunResult listed = RunGpm({"runs", "list"}, dir.Path());
+    CHECK(listed.code == 0);
+    CHECK(listed.out.find(runs[0].run.id) != std::string::npos);
+}
+
+TEST_CASE("eval pcfg: Ctrl+C stores what finished and exits 130; --resume last gives the uninterrupted table") {
+    TempDir dir;
+    const std::vector<std::string> args = {"--k", "1,2,4,8", "--w", "0,1,3", "--runs", "10", "--model", "builtin:identity"};
+    const RunResult reference = Pcfg(args, dir);
+    REQUIRE(reference.code == 0);
+
+    const std::string store_path = dir / "s.sqlite";
+    std::vector<std::string> all = {"eval", "pcfg", "--quiet", "--store", store_path, "--no-cache"};
+    all.insert(all.end(), args.begin(), args.end());
+    gpm::test::Child child(all, {{"GPM_TEST_MODEL_DELAY_MS", "5"}}, dir.Path(), "interrupted");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    for (bool sent = false; !sent;) {
+        REQUIRE_MESSAGE(child.Running(), "the sweep ended before the chosen point");
+        REQUIRE(std::chrono::steady_clock::now() < deadline);
+        gpm::ExperimentStore store(store_path);
+        const std::vector<gpm::RunListing> runs = gpm::ListPcfgRuns(store);
+        if (!runs.empty() && runs[0].stats.done >= 10) {
+            child.Signal(SIGINT);
+            sent = true;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    CHECK(child.Wait() == 130);
+    CHECK(child.Stdout().find("cancelled after") != std::string::npos);
+    CHECK(child.Stdout().find("gpm eval pcfg --resume ") != std::string::npos);
+
+    const RunResult resumed = RunGpm({"eval", "pcfg", "--quiet", "--store", store_path, "--resume", "last"}, dir.Path());
+    REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+    CHECK(TableOf(resumed.out, "builtin:identity").rows == TableOf(reference.out, "builtin:identity").rows);
+    CHECK(resumed.out.find("from earlier attempts") != std::string::npos);
+    gpm::ExperimentStore store(store_path);
+    const std::vector<gpm::RunListing> runs = gpm::ListPcfgRuns(store);
+    REQUIRE(runs.size() == 1);
+    CHECK(runs[0].run.status == gpm::kRunFinished);
+    CHECK(runs[0].stats.done == 90);
+}
+
+TEST_CASE("eval pcfg --resume: a run that is not there, or settings given beside it, exit 2") {
+    TempDir dir;
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--resume", "last"}, {"--resume", "20990101-000000-0000"},
+          {"--resume", "last", "--k", "1,2"}}) {
+        const RunResult r = Pcfg(args, dir);
+        CAPTURE(r.err);
+        CHECK(r.code == 2);
+        CHECK(LineCount(r.err) == 1);
+    }
+    const RunResult first = Pcfg(kSmallGrid, dir);
+    REQUIRE(first.code == 0);
+    const RunResult r = Pcfg({"--resume", "last", "--model", "builtin:induction"}, dir);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("--resume takes its settings from the run: leave out --model") != std::string::npos);
 }
