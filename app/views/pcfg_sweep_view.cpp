@@ -100,6 +100,11 @@ std::string RunState(const PcfgSweepView::Shown& s) {
     return s.stored ? state : state + ", from the scene (not stored)";
 }
 
+bool IsPreset(const std::string& name) {
+    const std::vector<std::string>& names = PcfgViewAlphabets();
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 // The model a sweep's worker or a scene asks; builtin:pcfg-search counts search steps
 // instead of milliseconds, so that the same run gives the same table on any machine.
 void UseSweepLimits(Model& model) {
@@ -386,9 +391,9 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
                     m_params.alphabet = "random";
                     m_params.random_seed = std::stoull(specs[0].substr(7));
                     m_params.alphabet_count = static_cast<int>(specs.size());
-                } else if (!specs.empty()) {
+                } else if (!specs.empty() && IsPreset(specs[0])) {
                     m_params.alphabet = specs[0];
-                }
+                }  // else an alphabet file of `gpm eval pcfg`: the menu offers presets only
             }
             ImGui::EndPopup();
         }
@@ -737,11 +742,15 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
         } else {
             p.alphabet = alphabet;
         }
-        for (const auto& view : wb.Views())
-            if (auto* pcfg = dynamic_cast<PcfgView*>(view.get())) {
-                pcfg->Show(p);
-                wb.State().view = pcfg->Name();
-            }
+        if (!IsPreset(p.alphabet)) {
+            wb.SetError("the PCFG view offers the preset alphabets; this run's is " + alphabet);
+        } else {
+            for (const auto& view : wb.Views())
+                if (auto* pcfg = dynamic_cast<PcfgView*>(view.get())) {
+                    pcfg->Show(p);
+                    wb.State().view = pcfg->Name();
+                }
+        }
     }
     widgets::RecordItem("pcfg-sweep/open_task");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
