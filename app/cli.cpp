@@ -137,7 +137,10 @@ int RunCli(int argc, char** argv) {
     eval_arc->add_option("--split", eval.split, "training, evaluation or all")->capture_default_str()->check(kSplitValidator);
     eval_arc->add_option("--model", eval.model, "builtin:NAME or openai:MODEL")->capture_default_str()->check(kEvalModelValidator);
     eval_arc->add_option("--format", eval.format, "Prompt format")->capture_default_str()->check(kFormatValidator);
-    eval_arc->add_option("--alphabet", eval.alphabet, "Alphabet: " + AlphabetSpecHelp())->capture_default_str();
+    auto* arc_alphabet = eval_arc->add_option("--alphabet", eval.alphabet, "Alphabet: " + AlphabetSpecHelp())->capture_default_str();
+    eval_arc->add_option("--alphabets", eval.alphabets,
+                         "random:N: one run per random alphabet random:SEED..SEED+N-1, then mean ± sd per split")
+        ->excludes(arc_alphabet);
     eval_arc->add_option("--out", eval.out, "Per-task results as JSONL (default: eval-arc-SPLIT.jsonl)");
     eval_arc->add_option("--temperature", eval.temperature, "Sampling temperature")->capture_default_str()->check(CLI::Range(0.0, 2.0));
     eval_arc->add_option("--top-p", eval.top_p, "Nucleus sampling mass")->capture_default_str()->check(CLI::Range(0.0, 1.0));

@@ -24,6 +24,7 @@
 #include "app/tokenizer_source.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/core/error.h"
+#include "tasks/core/number_text.h"
 #include "tasks/transform/arc_eval.h"
 
 namespace gpm {
@@ -119,52 +120,38 @@ private:
     std::chrono::steady_clock::time_point m_last = m_start;
 };
 
-}  // namespace
+// The spec of a new run from the options, with the alphabet `alphabet_spec`; throws
+// InputError for a refused alphabet or a model that cannot be made (before a run is
+// stored for it).
+ArcSweepSpec SpecFromOptions(const EvalArcOptions& o, const std::string& alphabet_spec, const std::string& option) {
+    ArcSweepSpec spec;
+    spec.arc_dir = o.arc_dir;
+    spec.split = o.split;
+    spec.limit = o.limit;
+    spec.model.name = o.model;
+    spec.model.base_url = o.base_url;
+    spec.model.endpoint = o.endpoint;
+    spec.format = o.format;
+    spec.alphabet = ParseAlphabetSpec(alphabet_spec);
+    RequireUsableAlphabet(spec.alphabet, GridAlphabetRules(*FindGridFormat(o.format)), option + " " + alphabet_spec);
+    spec.params.temperature = o.temperature;
+    spec.params.top_p = o.top_p;
+    spec.params.max_tokens = o.max_tokens;
+    spec.params.seed = o.seed;
+    spec.params.samples = o.samples;
+    spec.params.logprobs = o.logprobs;
+    spec.constrain = o.constrain;
+    std::string error;
+    if (!CreateModel(spec.model, &error)) throw InputError("--model: " + error);
+    return spec;
+}
 
-int RunEvalArc(const EvalArcOptions& o) {
-    std::unique_ptr<ExperimentStore> store;
-    try {
-        store = std::make_unique<ExperimentStore>(ResolveStorePath(o.store));
-    } catch (const StoreError& e) {
-        std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
-        return o.store.empty() ? kExitFailure : kExitBadInput;
-    }
+// Runs a planned (new or reopened) sweep: "run: ID", the table, the JSONL file at
+// `out`, the stored line. `outcome` receives the summary when it ran.
+int RunPlannedSweep(const EvalArcOptions& o, ExperimentStore& store_ref, ArcSweep& sweep, const std::string& out,
+                    ArcSweepOutcome* result) {
+    ExperimentStore* store = &store_ref;
 
-    ArcSweep sweep;
-    try {
-        if (!o.resume.empty()) {
-            sweep = ReopenArcSweep(*store, o.resume);
-            if (const std::string conflict = ResumeConflict(o, sweep); !conflict.empty())
-                return BadInput("--resume " + sweep.run.id + ": " + conflict + "; leave it out or start a new run");
-        } else {
-            ArcSweepSpec spec;
-            spec.arc_dir = o.arc_dir;
-            spec.split = o.split;
-            spec.limit = o.limit;
-            spec.model.name = o.model;
-            spec.model.base_url = o.base_url;
-            spec.model.endpoint = o.endpoint;
-            spec.format = o.format;
-            spec.alphabet = ParseAlphabetSpec(o.alphabet);
-            RequireUsableAlphabet(spec.alphabet, GridAlphabetRules(*FindGridFormat(o.format)), "--alphabet " + o.alphabet);
-            spec.params.temperature = o.temperature;
-            spec.params.top_p = o.top_p;
-            spec.params.max_tokens = o.max_tokens;
-            spec.params.seed = o.seed;
-            spec.params.samples = o.samples;
-            spec.params.logprobs = o.logprobs;
-            spec.constrain = o.constrain;
-            // Refuse a model that cannot be made before a run is stored for it.
-            std::string error;
-            if (!CreateModel(spec.model, &error)) return BadInput("--model: " + error);
-            sweep = CreateArcSweep(*store, spec);
-        }
-    } catch (const InputError& e) {
-        return BadInput(e.what());
-    } catch (const StoreError& e) {
-        std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
-        return kExitFailure;
-    }
     ModelSpec model_spec = sweep.spec.model;
     model_spec.api_key_env = o.api_key_env;
     if (o.concurrency > 0) model_spec.concurrency = o.concurrency;
@@ -241,7 +228,6 @@ int RunEvalArc(const EvalArcOptions& o) {
         jsonl += ArcResultToJsonLine(outcome.tasks[i]);
         jsonl += '\n';
     }
-    const std::string out = o.out.empty() ? "eval-arc-" + spec.split + ".jsonl" : o.out;
     int code = kExitOk;
     try {
         WriteFileAtomically(out, jsonl);
@@ -252,12 +238,112 @@ int RunEvalArc(const EvalArcOptions& o) {
     }
     std::printf("stored: run %s (%s, %d of %d items) in %s\n", sweep.run.id.c_str(), outcome.status.c_str(),
                 outcome.progress.done, outcome.progress.total, store->Path().c_str());
+    if (result) *result = outcome;
     if (outcome.Cancelled()) {
         std::printf("cancelled after %d of %d items; go on with: gpm eval arc --resume %s%s%s\n", outcome.progress.done,
                     outcome.progress.total, sweep.run.id.c_str(), o.store.empty() ? "" : " --store ", o.store.c_str());
         return kExitCancelled;
     }
     return code;
+}
+
+std::string DefaultOut(const EvalArcOptions& o) { return o.out.empty() ? "eval-arc-" + o.split + ".jsonl" : o.out; }
+
+// "eval-arc-all.jsonl" -> "eval-arc-all-random7.jsonl": one file per alphabet.
+std::string OutForAlphabet(const std::string& out, const std::string& spec) {
+    std::string tag = spec;
+    tag.erase(std::remove(tag.begin(), tag.end(), ':'), tag.end());
+    const size_t dot = out.rfind('.');
+    const size_t slash = out.rfind('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return out + "-" + tag;
+    return out.substr(0, dot) + "-" + tag + out.substr(dot);
+}
+
+// --alphabets random:N: one stored run per random alphabet random:(seed + i), each
+// printed as usual, then per split the mean ± sample sd of the solve rates.
+int RunOverAlphabets(const EvalArcOptions& o, ExperimentStore& store) {
+    std::vector<ArcSweepSpec> specs;
+    std::vector<std::string> names;
+    try {
+        if (!o.resume.empty())
+            throw InputError("--alphabets makes one run per alphabet; --resume continues one run: give its id without --alphabets");
+        const int count = ParseRandomAlphabetCount(o.alphabets, "--alphabets");
+        // Every alphabet is checked before the first run starts.
+        for (int i = 0; i < count; ++i) {
+            names.push_back("random:" + std::to_string(o.seed + static_cast<unsigned>(i)));
+            specs.push_back(SpecFromOptions(o, names.back(), "--alphabets"));
+        }
+    } catch (const InputError& e) {
+        return BadInput(e.what());
+    }
+    std::map<std::string, std::vector<double>> task_rates, test_rates;  // per split, one per alphabet
+    std::vector<std::string> order;
+    int code = kExitOk;
+    for (size_t i = 0; i < specs.size(); ++i) {
+        std::printf("%s== alphabet %s (%zu of %zu)\n", i ? "\n" : "", names[i].c_str(), i + 1, specs.size());
+        std::fflush(stdout);
+        ArcSweep sweep;
+        try {
+            sweep = CreateArcSweep(store, specs[i]);
+        } catch (const InputError& e) {
+            return BadInput(e.what());
+        } catch (const StoreError& e) {
+            std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
+            return kExitFailure;
+        }
+        ArcSweepOutcome outcome;
+        code = RunPlannedSweep(o, store, sweep, OutForAlphabet(DefaultOut(o), names[i]), &outcome);
+        if (code == kExitCancelled) {
+            std::printf("the alphabets after %s were not run\n", names[i].c_str());
+            return code;
+        }
+        if (code != kExitOk) return code;
+        std::vector<std::pair<std::string, ArcSummary>> splits(outcome.by_split.begin(), outcome.by_split.end());
+        if (outcome.by_split.size() > 1) splits.emplace_back("all", outcome.total);
+        for (const auto& [split, summary] : splits) {
+            if (std::find(order.begin(), order.end(), split) == order.end()) order.push_back(split);
+            task_rates[split].push_back(summary.tasks ? 100.0 * summary.tasks_solved / summary.tasks : 0.0);
+            test_rates[split].push_back(summary.tests ? 100.0 * summary.tests_solved / summary.tests : 0.0);
+        }
+    }
+    std::printf("\nover %zu random alphabets (%s .. %s): mean ± sample sd, percent\n", specs.size(), names.front().c_str(),
+                names.back().c_str());
+    std::printf("%-12s %-22s   %s\n", "split", "tasks solved", "test inputs solved");
+    for (const char* split : {"training", "evaluation", "tasks", "all"})
+        if (task_rates.count(split))
+            std::printf("%-12s %-22s   %s\n", split, FormatMeanSd(task_rates[split]).c_str(),
+                        FormatMeanSd(test_rates[split]).c_str());
+    return code;
+}
+
+}  // namespace
+
+int RunEvalArc(const EvalArcOptions& o) {
+    std::unique_ptr<ExperimentStore> store;
+    try {
+        store = std::make_unique<ExperimentStore>(ResolveStorePath(o.store));
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
+        return o.store.empty() ? kExitFailure : kExitBadInput;
+    }
+    if (!o.alphabets.empty()) return RunOverAlphabets(o, *store);
+
+    ArcSweep sweep;
+    try {
+        if (!o.resume.empty()) {
+            sweep = ReopenArcSweep(*store, o.resume);
+            if (const std::string conflict = ResumeConflict(o, sweep); !conflict.empty())
+                return BadInput("--resume " + sweep.run.id + ": " + conflict + "; leave it out or start a new run");
+        } else {
+            sweep = CreateArcSweep(*store, SpecFromOptions(o, o.alphabet, "--alphabet"));
+        }
+    } catch (const InputError& e) {
+        return BadInput(e.what());
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
+        return kExitFailure;
+    }
+    return RunPlannedSweep(o, *store, sweep, DefaultOut(o), nullptr);
 }
 
 }  // namespace gpm

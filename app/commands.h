@@ -39,6 +39,7 @@ struct EvalArcOptions {
     std::string model = "builtin:identity";  // builtin:NAME or openai:MODEL
     std::string format = "listing";
     std::string alphabet = "digits";  // as SnapshotOptions::alphabet
+    std::string alphabets;  // "random:N": one run per random alphabet random:(seed + i), then mean ± sd
     std::string out;  // JSONL; "" = eval-arc-<split>.jsonl in the current folder
     double temperature = 0.0;
     unsigned long long seed = 0;

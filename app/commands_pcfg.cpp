@@ -25,6 +25,7 @@
 #include "app/sweep/arc_sweep.h"
 #include "app/sweep/pcfg_sweep.h"
 #include "tasks/core/error.h"
+#include "tasks/core/number_text.h"
 #include "tasks/model/builtin_pcfg_search.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/transform/pcfg_eval.h"
@@ -57,7 +58,6 @@ constexpr const char* kFormat = "paper";
 constexpr int kMaxK = kPcfgMaxK;
 constexpr int kMaxRuns = kPcfgMaxTasksPerCell;
 constexpr int kMaxExamples = kPcfgMaxExamples;
-constexpr int kMaxAlphabets = kPcfgMaxAlphabets;
 
 // What the sweep runs, read from the options before anything is printed.
 struct PcfgPlan {
@@ -80,19 +80,6 @@ std::string SeedProblem(const std::string& text) {
         return problem;
     }
     return "";
-}
-
-// "random:N" -> N.
-int ParseAlphabetCount(const std::string& text) {
-    const std::string prefix = "random:";
-    const std::string digits = text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : "";
-    const std::string expected = "--alphabets: expected random:N with N = 2.." + std::to_string(kMaxAlphabets) +
-                                 " (a standard deviation needs two), got \"" + text + "\"";
-    if (digits.empty() || digits.size() > 4 || digits.find_first_not_of("0123456789") != std::string::npos)
-        throw InputError(expected);
-    const int n = std::stoi(digits);
-    if (n < 2 || n > kMaxAlphabets) throw InputError(expected);
-    return n;
 }
 
 // The alphabet, refused (InputError naming `option`) when the paper's format
@@ -142,7 +129,7 @@ PcfgPlan MakePlan(const PcfgCliOptions& o) {
         return plan;
     }
     plan.spread = true;
-    const int count = ParseAlphabetCount(o.alphabets);
+    const int count = ParseRandomAlphabetCount(o.alphabets, "--alphabets");
     for (int i = 0; i < count; ++i) {
         plan.specs.push_back("random:" + std::to_string(o.seed + static_cast<unsigned>(i)));
         plan.alphabets.push_back(UsableAlphabet(plan.specs.back(), "--alphabets", symbols));
@@ -423,18 +410,6 @@ int RunEvalPcfg(const PcfgCliOptions& o) {
 
 // ---- tables over alphabets -------------------------------------------------------
 
-std::string FormatMeanSd(const std::vector<double>& values) {
-    if (values.empty()) return "-";
-    double mean = 0;
-    for (double v : values) mean += v;
-    mean /= static_cast<double>(values.size());
-    double squares = 0;
-    for (double v : values) squares += (v - mean) * (v - mean);
-    const double sd = values.size() < 2 ? 0.0 : std::sqrt(squares / static_cast<double>(values.size() - 1));
-    char buffer[48];
-    std::snprintf(buffer, sizeof buffer, "%.1f ± %.1f", mean, sd);
-    return buffer;
-}
 
 std::string FormatPcfgSpreadTable(const std::vector<PcfgSummary>& runs, const std::vector<int>& ks,
                                   const std::vector<int>& ws) {

@@ -20,15 +20,13 @@
 #include <vector>
 
 #include "app/cli_hooks.h"
+#include "tasks/core/number_text.h"  // FormatMeanSd
 #include "tasks/transform/pcfg_eval.h"
 
 namespace gpm {
 
 void AddPcfgCommands(CliHooks& hooks);
 
-// "12.3 ± 4.5": the mean and the sample standard deviation (n - 1; 0.0 for a single
-// value), as the paper reports results over alphabets. "-" for no values.
-std::string FormatMeanSd(const std::vector<double>& values);
 // The paper's layout (FormatPcfgTable's) with "mean ± sd" of the cell's solve rate
 // over `runs` (one summary per alphabet) in every cell; "-" where w >= k or no run
 // has tasks in the cell.

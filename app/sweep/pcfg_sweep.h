@@ -17,6 +17,7 @@
 #include "app/model_factory.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/stored_items.h"
+#include "tasks/prompt/alphabet_presets.h"
 #include "tasks/transform/pcfg.h"
 #include "tasks/transform/pcfg_eval.h"
 
@@ -26,7 +27,7 @@ namespace gpm {
 inline constexpr int kPcfgMaxK = 1024;  // GeneratePcfgTask seeds a cell by k * 1024 + w
 inline constexpr int kPcfgMaxTasksPerCell = 100000;
 inline constexpr int kPcfgMaxExamples = 1000;
-inline constexpr int kPcfgMaxAlphabets = 1000;
+inline constexpr int kPcfgMaxAlphabets = kMaxRandomAlphabets;
 
 // "1,2,4" -> {1, 2, 4}: whole numbers lo..hi, each once. Throws InputError
 // prefixed by `what` ("--k", "k values").

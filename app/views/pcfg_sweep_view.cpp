@@ -66,24 +66,6 @@ std::vector<double> Averages(const std::vector<PcfgSummary>& summaries) {
     return out;
 }
 
-// The sample standard deviation (n - 1), 0 for fewer than two values.
-double SampleSd(const std::vector<double>& v);
-
-double Mean(const std::vector<double>& v) {
-    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-    double sum = 0;
-    for (double x : v) sum += x;
-    return sum / static_cast<double>(v.size());
-}
-
-double SampleSd(const std::vector<double>& v) {
-    if (v.size() < 2) return 0.0;
-    const double mean = Mean(v);
-    double squares = 0;
-    for (double x : v) squares += (x - mean) * (x - mean);
-    return std::sqrt(squares / static_cast<double>(v.size() - 1));
-}
-
 int DoneCount(const PcfgSweepView::Shown& s) { return static_cast<int>(s.results.size()); }
 
 std::string RunTitle(const PcfgSweepView::Shown& s) {
@@ -356,7 +338,7 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
         const int index = static_cast<int>(i);
         const std::vector<double> averages = Averages(s.summaries);
         // The number first: a narrow navigator cuts the end of the line.
-        std::string label = (averages.empty() ? std::string("-") : Percent(Mean(averages))) + "  " + RunTitle(s);
+        std::string label = (averages.empty() ? std::string("-") : Percent(MeanOf(averages))) + "  " + RunTitle(s);
         if (index == m_compare) label = "[B] " + label;
         else if (index == m_primary && m_compare >= 0) label = "[A] " + label;
         if (ImGui::Selectable((label + "##run" + std::to_string(i)).c_str(), index == m_primary || index == m_compare)) {
@@ -445,7 +427,7 @@ void PcfgSweepView::DrawCanvas(Workbench& wb) {
     const std::vector<double> a = Averages(m_runs[static_cast<size_t>(m_primary)].summaries);
     const std::vector<double> b = Averages(m_runs[static_cast<size_t>(m_compare)].summaries);
     if (!a.empty() && !b.empty()) {
-        ImGui::Text("B \u2212 A: %+.1f points of average solve rate", Mean(b) - Mean(a));
+        ImGui::Text("B \u2212 A: %+.1f points of average solve rate", MeanOf(b) - MeanOf(a));
         widgets::RecordItem("pcfg-sweep/difference");
     }
     const float spacing = ImGui::GetStyle().ItemSpacing.x;
@@ -487,7 +469,7 @@ void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float h
     for (size_t r = 0; r < rows; ++r)
         for (size_t c = 0; c < cols; ++c)
             if (spec.grid.ws[c] < spec.grid.ks[r])
-                values[r * cols + c] = Mean(CellRates(s.summaries, spec.grid.ks[r], spec.grid.ws[c]));
+                values[r * cols + c] = MeanOf(CellRates(s.summaries, spec.grid.ks[r], spec.grid.ws[c]));
     widgets::HeatmapSpec heat;
     heat.values = values.data();
     heat.rows = static_cast<int>(rows);
@@ -554,8 +536,8 @@ void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float h
                     // "95±8" where it fits, else the mean alone; the tooltip has the decimals.
                     const std::string full = FormatMeanSd(rates);
                     char shown[32];
-                    if (narrow) std::snprintf(shown, sizeof shown, "%.0f", Mean(rates));
-                    else std::snprintf(shown, sizeof shown, "%.0f\u00B1%.0f", Mean(rates), SampleSd(rates));
+                    if (narrow) std::snprintf(shown, sizeof shown, "%.0f", MeanOf(rates));
+                    else std::snprintf(shown, sizeof shown, "%.0f\u00B1%.0f", MeanOf(rates), SampleSd(rates));
                     ImGui::TextUnformatted(shown);
                     if (ImGui::IsItemHovered())
                         ImGui::SetTooltip("k %d, w %d: %s%% over %zu alphabets", k, w, full.c_str(), rates.size());

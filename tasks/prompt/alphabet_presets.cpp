@@ -122,6 +122,18 @@ Alphabet RandomAlphabet(std::uint64_t seed, const std::vector<std::string>& voca
 
 std::string AlphabetSpecHelp() { return "digits, spaced-digits, letters, paper, random:SEED or a file"; }
 
+int ParseRandomAlphabetCount(const std::string& text, const std::string& option) {
+    const std::string prefix = "random:";
+    const std::string digits = text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : "";
+    const std::string expected = option + ": expected random:N with N = 2.." + std::to_string(kMaxRandomAlphabets) +
+                                 " (a standard deviation needs two), got \"" + text + "\"";
+    if (digits.empty() || digits.size() > 4 || digits.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(expected);
+    const int n = std::stoi(digits);
+    if (n < 2 || n > kMaxRandomAlphabets) throw InputError(expected);
+    return n;
+}
+
 Alphabet ParseAlphabetSpec(std::string_view spec, const AlphabetSpecOptions& options) {
     if (spec.empty()) throw InputError("empty alphabet: expected " + AlphabetSpecHelp());
     if (spec == "digits") return Alphabet::Digits();

@@ -62,6 +62,12 @@ struct AlphabetSpecOptions {
 Alphabet ParseAlphabetSpec(std::string_view spec, const AlphabetSpecOptions& options = {});
 std::string AlphabetSpecHelp();  // "digits, spaced-digits, letters, paper, random:SEED or a file"
 
+// The most alphabets one sweep repeats over.
+inline constexpr int kMaxRandomAlphabets = 1000;
+// "random:N" (how many random alphabets a sweep repeats over, 2..kMaxRandomAlphabets:
+// a standard deviation needs two) -> N; InputError prefixed by `option` otherwise.
+int ParseRandomAlphabetCount(const std::string& text, const std::string& option);
+
 // What a grid format needs from an alphabet: its visible separators ("," for
 // listing; "\n", "---" and the labels' text are structural for every format) and,
 // for dense, tokens written side by side.

@@ -1,0 +1,82 @@
+// `gpm eval arc --alphabets random:N`: one stored run per random alphabet, each
+// printed as a single-alphabet run prints, then the mean ± sample sd per split, as
+// the paper reports token invariance; bad values exit 2 with one line.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "app/store/experiment_store.h"
+#include "store_test_support.h"
+#include "tasks/prompt/alphabet_presets.h"
+
+using namespace gpm;
+using gpm::test::LineCount;
+using gpm::test::RunGpm;
+using gpm::test::TempDir;
+
+namespace {
+
+// The "tasks ..." row of a single run's table: "tasks   5 / 7   ( 71.4%)  5 / 8".
+std::string TasksRow(const std::string& out, size_t from = 0) {
+    const size_t at = out.find("\ntasks ", from);
+    REQUIRE_MESSAGE(at != std::string::npos, out);
+    return out.substr(at + 1, out.find('\n', at + 1) - at - 1);
+}
+
+}  // namespace
+
+TEST_CASE("eval arc --alphabets random:3: a run per alphabet, then mean ± sd per split") {
+    TempDir dir;
+    const std::string store_path = dir / "s.sqlite";
+    const std::vector<std::string> base = {"eval", "arc", "--model", "builtin:induction", "--store", store_path, "--quiet",
+                                           "--seed", "4"};
+    std::vector<std::string> args = base;
+    for (const char* a : {"--alphabets", "random:3", "--out", ""}) args.push_back(a);
+    args.back() = dir / "arc.jsonl";
+    const gpm::test::RunResult r = RunGpm(args, dir.Path());
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    for (const char* name : {"random:4", "random:5", "random:6"}) {
+        CHECK(r.out.find(std::string("== alphabet ") + name) != std::string::npos);
+        std::string tag = name;
+        tag.erase(tag.find(':'), 1);
+        CHECK(std::filesystem::exists(dir / ("arc-" + tag + ".jsonl")));
+    }
+    CHECK(r.out.find("over 3 random alphabets (random:4 .. random:6): mean ± sample sd, percent") != std::string::npos);
+
+    // Three runs, each with its alphabet's tokens.
+    ExperimentStore store(store_path);
+    const std::vector<RunListing> runs = store.ListRuns();
+    REQUIRE(runs.size() == 3);
+    std::set<std::vector<std::string>> alphabets;
+    for (const RunListing& run : runs) {
+        CHECK(run.run.status == kRunFinished);
+        alphabets.insert(nlohmann::json::parse(run.run.alphabet)["tokens"].get<std::vector<std::string>>());
+    }
+    CHECK(alphabets.count(ParseAlphabetSpec("random:5").Tokens()) == 1);
+    CHECK(alphabets.size() == 3);
+
+    // Each alphabet's table is the one --alphabet random:S prints on its own.
+    std::vector<std::string> single = base;
+    for (const char* a : {"--alphabet", "random:5", "--out", ""}) single.push_back(a);
+    single.back() = dir / "one.jsonl";
+    const gpm::test::RunResult one = RunGpm(single, dir.Path());
+    REQUIRE(one.code == 0);
+    CHECK(TasksRow(one.out) == TasksRow(r.out, r.out.find("== alphabet random:5")));
+}
+
+TEST_CASE("eval arc --alphabets: bad counts, --resume beside it, or --alphabet with it exit 2") {
+    TempDir dir;
+    for (const std::vector<std::string>& extra :
+         {std::vector<std::string>{"--alphabets", "random:1"}, {"--alphabets", "random:x"}, {"--alphabets", "digits"},
+          {"--alphabets", "random:3", "--resume", "last"}, {"--alphabets", "random:3", "--alphabet", "paper"}}) {
+        std::vector<std::string> args = {"eval", "arc", "--quiet"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const gpm::test::RunResult r = RunGpm(args, dir.Path());
+        CAPTURE(r.err);
+        CHECK(r.code == 2);
+        CHECK(LineCount(r.err) == 1);
+    }
+}
