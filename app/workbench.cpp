@@ -51,7 +51,11 @@ AppState Workbench::StateForSaving() const {
     return s;
 }
 
-Workbench::~Workbench() { m_job.Stop(); }
+Workbench::~Workbench() {
+    m_job.Stop();
+    // Views may run sweeps into the store: they stop (and join) before it closes.
+    m_views.clear();
+}
 
 int Workbench::FindTask(const std::string& id) const {
     const auto& tasks = m_source.set.tasks;

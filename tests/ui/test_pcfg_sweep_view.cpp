@@ -220,3 +220,21 @@ TEST_CASE("pcfg sweep: bad scene fields name the field and change nothing") {
         CHECK(view->Params().ks == ks);
     }
 }
+
+TEST_CASE("pcfg sweep: closing the window during a run stops it and leaves it resumable") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-close");
+    setenv("GPM_TEST_MODEL_DELAY_MS", "15", 1);
+    {
+        UiDriver ui(SweepState(SmallGrid(), "builtin:identity"));
+        gpm::PcfgSweepView* view = FindSweep(ui);
+        REQUIRE(view);
+        ui.Click("pcfg-sweep/run");
+        REQUIRE(view->Running());
+    }  // the workbench goes while the worker still asks the model
+    unsetenv("GPM_TEST_MODEL_DELAY_MS");
+    gpm::ExperimentStore store(store_path);
+    const std::vector<gpm::RunListing> runs = gpm::ListPcfgRuns(store);
+    REQUIRE(runs.size() == 1);
+    CHECK(runs[0].run.status == gpm::kRunCancelled);
+    CHECK(runs[0].stats.done < 20);
+}
