@@ -146,9 +146,13 @@ void PcfgSweepView::StartRun(Workbench& wb) {
     if (!m_grid_error.empty()) return wb.SetError("cannot run: " + m_grid_error);
     ExperimentStore* store = wb.Store();
     if (!store) return;
+    const PcfgRunSpec spec = SpecOf(m_params, wb.CurrentModelSpec(), wb.State().model);
+    // A model that cannot be made (a server without a URL, say) stores no run.
+    std::string error;
+    if (!CreateModel(spec.model, &error)) return wb.SetError("cannot run: " + error);
     Shown shown;
     try {
-        shown.run = std::make_shared<PcfgRun>(CreatePcfgRun(*store, SpecOf(m_params, wb.CurrentModelSpec(), wb.State().model)));
+        shown.run = std::make_shared<PcfgRun>(CreatePcfgRun(*store, spec));
     } catch (const std::exception& e) {
         return wb.SetError(std::string("cannot run: ") + e.what());
     }

@@ -238,3 +238,16 @@ TEST_CASE("pcfg sweep: closing the window during a run stops it and leaves it re
     CHECK(runs[0].run.status == gpm::kRunCancelled);
     CHECK(runs[0].stats.done < 20);
 }
+
+TEST_CASE("pcfg sweep: a server model without a URL is refused before a run is stored") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-no-url");
+    UiDriver ui(SweepState(SmallGrid(), "openai:some-model"));
+    gpm::PcfgSweepView* view = FindSweep(ui);
+    REQUIRE(view);
+    ui.Click("pcfg-sweep/run");
+    CHECK_FALSE(view->Running());
+    INFO(ui.wb->Error());
+    CHECK(ui.wb->Error().find("cannot run: ") == 0);
+    gpm::ExperimentStore store(store_path);
+    CHECK(gpm::ListPcfgRuns(store).empty());
+}
