@@ -225,6 +225,14 @@ void PcfgSweepView::Poll(Workbench& wb) {
             if (it->status == kRunCancelled) status += " (cancelled: right-click the run > Resume continues it)";
             if (m_chain) status += "; " + std::to_string(m_chain->Cache().Hits()) + " from the cache";
             wb.SetStatus(status);
+            // A server that failed is said out loud: its zeros are not a result.
+            int errors = 0;
+            const ResultRecord* first = nullptr;
+            for (const ResultRecord& r : it->results)
+                if (!r.error.empty() && errors++ == 0) first = &r;
+            if (first)
+                wb.SetError("PCFG run " + it->run->run.id + ": " + std::to_string(errors) + " of " +
+                            std::to_string(it->results.size()) + " tasks failed at the model; the first: " + first->error);
         }
         if (m_job_failure && !m_job_failure->empty()) wb.SetError("the PCFG sweep stopped: " + *m_job_failure);
         m_job_failure.reset();
