@@ -679,13 +679,16 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
         }
     }
     const float height = ImGui::GetContentRegionAvail().y;
-    const float list_w = std::clamp(ImGui::GetContentRegionAvail().x * 0.4f, 150.0f, 300.0f);
+    // A narrow pane drops the seed column (the task's side says it) to leave room
+    // for the prompt.
+    const bool narrow = ImGui::GetContentRegionAvail().x < 520.0f;
+    const float list_w = std::clamp(ImGui::GetContentRegionAvail().x * (narrow ? 0.33f : 0.4f), 110.0f, 300.0f);
     ImGui::BeginChild("##cell_tasks", ImVec2(list_w, height), true);
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit;
-    if (ImGui::BeginTable("##cell_task_table", 3, flags)) {
+    if (ImGui::BeginTable("##cell_task_table", narrow ? 2 : 3, flags)) {
         ImGui::TableSetupScrollFreeze(0, 1);
         ImGui::TableSetupColumn("task");
-        ImGui::TableSetupColumn("seed");
+        if (!narrow) ImGui::TableSetupColumn("seed");
         ImGui::TableSetupColumn("answer", ImGuiTableColumnFlags_WidthStretch);
         ImGui::TableHeadersRow();
         for (const auto& [index, record] : tasks) {
@@ -693,8 +696,10 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
             ImGui::TableNextColumn();
             const std::string label = std::to_string(index + 1) + "##task" + std::to_string(index);
             if (ImGui::Selectable(label.c_str(), index == m_cell_task, ImGuiSelectableFlags_SpanAllColumns)) m_cell_task = index;
-            ImGui::TableNextColumn();
-            ImGui::Text("%llu", static_cast<unsigned long long>(s.run->spec.grid.first_seed + static_cast<std::uint64_t>(index)));
+            if (!narrow) {
+                ImGui::TableNextColumn();
+                ImGui::Text("%llu", static_cast<unsigned long long>(s.run->spec.grid.first_seed + static_cast<std::uint64_t>(index)));
+            }
             ImGui::TableNextColumn();
             if (!record->error.empty()) ImGui::TextColored(kRed, "model error");
             else if (record->correct.value_or(false)) ImGui::TextColored(kGreen, "correct");
@@ -723,7 +728,12 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
     const std::string verdict = PcfgVerdict(*r, &good);
     ImGui::TextColored(good ? kGreen : kRed, "%s", verdict.c_str());
     ImGui::SameLine();
-    if (ImGui::SmallButton("Open in PCFG view")) {
+    ImGui::TextDisabled("seed %llu", static_cast<unsigned long long>(r->seed));
+    const char* open_label = "Open in PCFG view";
+    const float open_w = ImGui::CalcTextSize(open_label).x + 2 * ImGui::GetStyle().FramePadding.x;
+    const float room = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x - ImGui::GetItemRectMax().x;
+    if (room > open_w + 2 * ImGui::GetStyle().ItemSpacing.x) ImGui::SameLine();  // else on a line of its own
+    if (ImGui::SmallButton(open_label)) {
         PcfgViewParams p;
         p.k = r->k;
         p.w = r->w;
@@ -748,8 +758,7 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
     }
     widgets::RecordItem("pcfg-sweep/open_task");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
-    ImGui::TextDisabled("program");
-    ImGui::SameLine();
+    ImGui::TextDisabled("PROGRAM");
     complete_ui::MonoText(wb, r->program);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
