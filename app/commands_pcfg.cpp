@@ -223,19 +223,27 @@ struct Tally {
     }
 };
 
+// Cells with at least one task: what an average is over (a cancelled run has fewer).
+size_t CellsWithTasks(const PcfgSummary& summary) {
+    return static_cast<size_t>(std::count_if(summary.cells.begin(), summary.cells.end(),
+                                             [](const PcfgCellSummary& c) { return c.tasks > 0; }));
+}
+
 void PrintModelResult(const std::string& name, const std::vector<PcfgSummary>& runs, const Tally& tally,
                       const PcfgPlan& plan) {
-    const size_t cells = PcfgSweepCells(plan.sweep).size();
+    size_t cells = 0;
+    for (const PcfgSummary& summary : runs) cells = std::max(cells, CellsWithTasks(summary));
     std::printf("\n%s\n", name.c_str());
     if (!plan.spread) {
         std::printf("%s", FormatPcfgTable(runs.front(), plan.sweep.ks, plan.sweep.ws).c_str());
         std::printf("average solve rate: %.1f%% (mean over %zu cells)\n", runs.front().MeanAccuracy(), cells);
     } else {
-        std::vector<double> averages;
-        for (const PcfgSummary& summary : runs) averages.push_back(summary.MeanAccuracy());
+        std::vector<double> averages;  // alphabets a cancelled run never reached are left out
+        for (const PcfgSummary& summary : runs)
+            if (summary.Tasks() > 0) averages.push_back(summary.MeanAccuracy());
         std::printf("%s", FormatPcfgSpreadTable(runs, plan.sweep.ks, plan.sweep.ws).c_str());
         std::printf("average solve rate: %s%% (mean over %zu cells; mean ± sample sd over %zu alphabets)\n",
-                    FormatMeanSd(averages).c_str(), cells, runs.size());
+                    FormatMeanSd(averages).c_str(), cells, averages.size());
     }
     std::printf("%s", tally.Text().c_str());
 }
@@ -291,7 +299,10 @@ bool RunOne(ModelRun& m, const PcfgCliOptions& o, ExperimentStore& store, const 
     if (o.concurrency > 0) spec.concurrency = o.concurrency;
     std::string error;
     auto chain = SweepModelChain::Create(spec, store, o.no_cache ? CachePolicy::Off : CachePolicy::Auto, &error);
-    if (!chain) throw InputError("--model: " + error);
+    if (!chain) {
+        if (m.stored.empty()) store.SetRunStatus(m.run.run.id, kRunCancelled);  // resumable once the model can be made
+        throw InputError("--model: " + error);
+    }
     // The same command prints the same table on a busy machine.
     if (auto* search = dynamic_cast<PcfgSearchModel*>(&chain->Base())) search->UseSweepLimits();
 

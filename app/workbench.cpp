@@ -465,6 +465,8 @@ std::string Workbench::JobLabel() const {
 }
 
 void Workbench::PollJob() {
+    // Running() before Drain(): once it is false the worker has emitted everything.
+    const bool running = m_job.Running();
     for (ArcTaskResult& r : m_job.Drain()) {
         // A sweep reports test inputs one at a time: merge them by index.
         ArcTaskResult& held = m_results[r.task_id];
@@ -478,7 +480,7 @@ void Workbench::PollJob() {
         std::sort(held.tests.begin(), held.tests.end(),
                   [](const ArcTestResult& a, const ArcTestResult& b) { return a.test_index < b.test_index; });
     }
-    if (m_job_was_running && !m_job.Running()) {
+    if (m_job_was_running && !running) {
         int solved = 0, scored = 0;
         for (const auto& [id, r] : m_results) {
             scored += r.Scored();
@@ -494,7 +496,7 @@ void Workbench::PollJob() {
         m_job_failure.reset();
         m_sweep_chain.reset();
     }
-    m_job_was_running = m_job.Running();
+    m_job_was_running = running;
 }
 
 // ---- merge marks ----------------------------------------------------------------------

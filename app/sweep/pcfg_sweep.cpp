@@ -126,6 +126,11 @@ void CheckSpec(const PcfgRunSpec& spec) {
     if (spec.alphabets.empty() || spec.alphabets.size() > static_cast<size_t>(kPcfgMaxAlphabets))
         throw InputError("alphabets: expected 1.." + std::to_string(kPcfgMaxAlphabets) + " alphabets, got " +
                          std::to_string(spec.alphabets.size()));
+    const long long total = static_cast<long long>(PcfgSweepCells(spec.grid).size()) * spec.grid.tasks_per_cell *
+                            static_cast<long long>(spec.alphabets.size());
+    if (total > kPcfgMaxRunTasks)
+        throw InputError("the run would have " + std::to_string(total) + " tasks (cells x tasks per cell x alphabets); at most " +
+                         std::to_string(kPcfgMaxRunTasks));
 }
 
 // Refused alphabets stop the run before its first request.

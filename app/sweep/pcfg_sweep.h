@@ -28,6 +28,7 @@ inline constexpr int kPcfgMaxK = 1024;  // GeneratePcfgTask seeds a cell by k * 
 inline constexpr int kPcfgMaxTasksPerCell = 100000;
 inline constexpr int kPcfgMaxExamples = 1000;
 inline constexpr int kPcfgMaxAlphabets = kMaxRandomAlphabets;
+inline constexpr long long kPcfgMaxRunTasks = 10000000;  // cells x tasks a cell x alphabets
 
 // "1,2,4" -> {1, 2, 4}: whole numbers lo..hi, each once. Throws InputError
 // prefixed by `what` ("--k", "k values").

@@ -25,15 +25,14 @@ void RunStoredItems(const std::string& run_id, const std::vector<size_t>& todo,
                 // A request that failed after the sweep was cancelled most likely failed
                 // because of it (Model::Cancel): not a finished item, the resume redoes it.
                 if (!record.error.empty() && cancelled()) continue;
-                // False when another process resuming the same run stored it first.
-                const bool inserted = store ? store->InsertResult(record) : true;
+                // False when another process resuming the same run stored it first:
+                // the item is done all the same.
+                if (store) store->InsertResult(record);
                 std::lock_guard<std::mutex> lock(report_mutex);
-                if (inserted) {
-                    ++progress.done;
-                    if (record.correct.value_or(false)) ++progress.solved;
-                    if (!record.error.empty()) ++progress.errors;
-                    if (record.cached) ++progress.cached;
-                }
+                ++progress.done;
+                if (record.correct.value_or(false)) ++progress.solved;
+                if (!record.error.empty()) ++progress.errors;
+                if (record.cached) ++progress.cached;
                 if (control.on_result) control.on_result(record);
                 if (control.on_progress) control.on_progress(progress);
             } catch (...) {

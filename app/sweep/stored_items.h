@@ -26,7 +26,8 @@ struct SweepControl {
     // the requests in flight too, call Model::Cancel() after setting it: items that
     // fail once the flag is set are not stored (a resume runs them again).
     const std::atomic<bool>* cancel = nullptr;
-    // Called after each item is stored, on the worker that ran it, one call at a time.
+    // Called after each item is stored (or found stored by another process that
+    // resumed the same run), on the worker that ran it, one call at a time.
     std::function<void(const SweepProgress&)> on_progress;
     std::function<void(const ResultRecord&)> on_result;
 };

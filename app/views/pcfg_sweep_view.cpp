@@ -5,6 +5,8 @@
 #include "app/views/pcfg_sweep_view.h"
 
 #include <algorithm>
+#include <charconv>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -34,6 +36,7 @@ namespace {
 
 // The heatmap and table draw one column per w: ImGui tables hold at most 64.
 constexpr int kMaxAxisValues = 24;
+constexpr int kMaxTableColumns = 64;  // what an ImGui table holds: runs of `gpm eval pcfg` may have more w
 constexpr int kMaxExamples = 100;
 constexpr int kMaxTasksPerCell = 10000;
 constexpr long long kMaxSeed = 1ll << 53;  // what a JSON number holds exactly
@@ -77,9 +80,21 @@ std::string RunState(const PcfgSweepView::Shown& s) {
     const int total = s.run->Total();
     std::string state;
     if (s.status == kRunFinished) state = "finished";
-    else if (s.status == kRunRunning) state = "running " + std::to_string(total ? 100 * DoneCount(s) / total : 0) + "%";
+    else if (s.status == kRunRunning) state = "running " + std::to_string(total ? 100LL * DoneCount(s) / total : 0) + "%";
     else state = "cancelled at " + WithCommas(DoneCount(s)) + " of " + WithCommas(total);
     return s.stored ? state : state + ", from the scene (not stored)";
+}
+
+// "random:17" -> 17; nullopt for anything else.
+std::optional<std::uint64_t> RandomSeedOf(const std::string& spec) {
+    const std::string prefix = "random:";
+    if (spec.rfind(prefix, 0) != 0) return std::nullopt;
+    std::uint64_t seed = 0;
+    const char* begin = spec.data() + prefix.size();
+    const char* end = spec.data() + spec.size();
+    const auto [ptr, ec] = std::from_chars(begin, end, seed);
+    if (ec != std::errc() || ptr != end || begin == end) return std::nullopt;
+    return seed;
 }
 
 bool IsPreset(const std::string& name) {
@@ -157,26 +172,46 @@ void PcfgSweepView::StartRun(Workbench& wb) {
         return wb.SetError(std::string("cannot run: ") + e.what());
     }
     shown.summaries = SummarizePcfgRun(*shown.run, {});
-    Launch(wb, std::move(shown), "run");
+    Launch(wb, std::move(shown), "run", -1);
 }
 
 void PcfgSweepView::ResumeRun(Workbench& wb, int index) {
     if (m_job.Running()) return wb.SetError("a PCFG sweep is running: wait for it or cancel it (Esc)");
     if (index < 0 || index >= static_cast<int>(m_runs.size())) return;
-    Shown shown = m_runs[static_cast<size_t>(index)];
+    const Shown& shown = m_runs[static_cast<size_t>(index)];
     if (!shown.stored) return wb.SetError("a scene's run is not stored: run it again with Run sweep");
     if (shown.status == kRunFinished) return wb.SetError("run " + shown.run->run.id + " is finished");
-    m_runs.erase(m_runs.begin() + index);
-    Launch(wb, std::move(shown), "resumed");
+    Launch(wb, shown, "resumed", index);
 }
 
-void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb) {
+void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb, int replaces) {
     ExperimentStore* store = wb.Store();
     if (!store) return;
+    // What the store holds now: another process may have added to the run.
+    if (replaces >= 0) {
+        try {
+            shown.results = store->Results(shown.run->run.id);
+            shown.summaries = SummarizePcfgRun(*shown.run, shown.results);
+        } catch (const StoreError& e) {
+            return wb.SetError(std::string("cannot resume: ") + e.what());
+        }
+    }
+    // The key variable, concurrency and limits are the model panel's: they are not
+    // part of what a run is, and a resume after a restart must use today's.
+    ModelSpec model = shown.run->spec.model;
+    const ModelSpec panel = wb.CurrentModelSpec();
+    model.api_key_env = panel.api_key_env;
+    model.concurrency = panel.concurrency;
+    model.requests_per_minute = panel.requests_per_minute;
+    model.request_timeout_s = panel.request_timeout_s;
     std::string error;
     std::shared_ptr<SweepModelChain> chain =
-        SweepModelChain::Create(shown.run->spec.model, *store, CachePolicy::Auto, &error, wb.SharedLog());
-    if (!chain) return wb.SetError(error);
+        SweepModelChain::Create(model, *store, CachePolicy::Auto, &error, wb.SharedLog());
+    if (!chain) {
+        if (replaces < 0) store->SetRunStatus(shown.run->run.id, kRunCancelled);  // a new run: resumable later
+        return wb.SetError(error);
+    }
+    if (replaces >= 0) m_runs.erase(m_runs.begin() + replaces);
     UseSweepLimits(chain->Base());
     shown.status = kRunRunning;
     std::shared_ptr<PcfgRun> run = shown.run;
@@ -191,7 +226,7 @@ void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb) 
     m_chain = chain;
     auto failure = std::make_shared<std::string>();
     m_job_failure = failure;
-    const int concurrency = DefaultConcurrency(run->spec.model);
+    const int concurrency = DefaultConcurrency(model);
     m_job.Start("PCFG " + verb + " " + run->run.id, run->Total(),
                 [run, chain, store, stored, concurrency, failure](JobControl& job, const auto& emit) {
                     SweepControl control;
@@ -211,13 +246,16 @@ void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb) 
 }
 
 void PcfgSweepView::Poll(Workbench& wb) {
+    // Running() first: once it is false the worker has emitted everything, so this
+    // Drain() holds the last results too.
+    const bool running = m_job.Running();
     std::vector<ResultRecord> fresh = m_job.Drain();
     auto it = std::find_if(m_runs.begin(), m_runs.end(), [&](const Shown& s) { return s.stored && s.run->run.id == m_running_id; });
     if (!fresh.empty() && it != m_runs.end()) {
         for (ResultRecord& r : fresh) it->results.push_back(std::move(r));
         it->summaries = SummarizePcfgRun(*it->run, it->results);
     }
-    if (m_job_was_running && !m_job.Running()) {
+    if (m_job_was_running && !running) {
         if (it != m_runs.end()) {
             it->status = DoneCount(*it) >= it->run->Total() ? kRunFinished : kRunCancelled;
             const std::vector<double> averages = Averages(it->summaries);
@@ -239,7 +277,7 @@ void PcfgSweepView::Poll(Workbench& wb) {
         m_chain.reset();
         m_running_id.clear();
     }
-    m_job_was_running = m_job.Running();
+    m_job_was_running = running;
 }
 
 void PcfgSweepView::ReloadStoredRuns(Workbench& wb) {
@@ -344,7 +382,7 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
         ImGui::PopTextWrapPos();
         return;
     }
-    int resume = -1;
+    int resume = -1, use_settings = -1;
     for (size_t i = 0; i < m_runs.size(); ++i) {
         const Shown& s = m_runs[i];
         const int index = static_cast<int>(i);
@@ -370,31 +408,43 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
                 Select(m_primary, index == m_compare ? -1 : index);
             if (ImGui::MenuItem("Resume", nullptr, false, s.stored && s.status == kRunCancelled && !m_job.Running()))
                 resume = index;
-            if (ImGui::MenuItem("Use its settings")) {
-                const PcfgRunSpec& spec = s.run->spec;
-                m_params.ks = spec.grid.ks;
-                m_params.ws = spec.grid.ws;
-                m_params.tasks_per_cell = spec.grid.tasks_per_cell;
-                m_params.examples = spec.grid.task.examples;
-                m_params.seed = spec.grid.first_seed;
-                m_ks_edit = PcfgIntListText(m_params.ks);
-                m_ws_edit = PcfgIntListText(m_params.ws);
-                m_grid_error.clear();
-                const std::vector<std::string>& specs = spec.alphabets;
-                if (!specs.empty() && specs[0].rfind("random:", 0) == 0) {
-                    m_params.alphabet = "random";
-                    m_params.random_seed = std::stoull(specs[0].substr(7));
-                    m_params.alphabet_count = static_cast<int>(specs.size());
-                } else if (!specs.empty() && IsPreset(specs[0])) {
-                    m_params.alphabet = specs[0];
-                }  // else an alphabet file of `gpm eval pcfg`: the menu offers presets only
-            }
+            if (ImGui::MenuItem("Use its settings")) use_settings = index;
             ImGui::EndPopup();
         }
         ImGui::SameLine();
         ImGui::TextDisabled("%s", s.status == kRunFinished ? "" : s.status == kRunRunning ? "(running)" : "(cancelled)");
     }
+    if (use_settings >= 0) UseSettingsOf(wb, m_runs[static_cast<size_t>(use_settings)]);
     if (resume >= 0) ResumeRun(wb, resume);
+}
+
+void PcfgSweepView::UseSettingsOf(Workbench& wb, const Shown& s) {
+    const PcfgRunSpec& spec = s.run->spec;
+    // `gpm eval pcfg` allows larger grids than the inspector edits.
+    const auto beyond = [](const std::vector<int>& v, int hi) {
+        return v.size() > static_cast<size_t>(kMaxAxisValues) || std::any_of(v.begin(), v.end(), [hi](int x) { return x > hi; });
+    };
+    if (beyond(spec.grid.ks, 256) || beyond(spec.grid.ws, 255) || spec.grid.tasks_per_cell > kMaxTasksPerCell ||
+        spec.grid.task.examples > kMaxExamples || spec.grid.first_seed > static_cast<std::uint64_t>(kMaxSeed))
+        return wb.SetError("this run's grid is larger than the inspector edits (at most " + std::to_string(kMaxAxisValues) +
+                           " values of k <= 256 and w <= 255, " + WithCommas(kMaxTasksPerCell) + " tasks a cell, " +
+                           std::to_string(kMaxExamples) + " examples): run it again with gpm eval pcfg");
+    m_params.ks = spec.grid.ks;
+    m_params.ws = spec.grid.ws;
+    m_params.tasks_per_cell = spec.grid.tasks_per_cell;
+    m_params.examples = spec.grid.task.examples;
+    m_params.seed = spec.grid.first_seed;
+    m_ks_edit = PcfgIntListText(m_params.ks);
+    m_ws_edit = PcfgIntListText(m_params.ws);
+    m_grid_error.clear();
+    const std::vector<std::string>& specs = spec.alphabets;
+    if (const auto seed = RandomSeedOf(specs.empty() ? "" : specs[0])) {
+        m_params.alphabet = "random";
+        m_params.random_seed = std::min(*seed, static_cast<std::uint64_t>(kMaxSeed));
+        m_params.alphabet_count = static_cast<int>(specs.size());
+    } else if (!specs.empty() && IsPreset(specs[0])) {
+        m_params.alphabet = specs[0];
+    }  // else an alphabet file of `gpm eval pcfg`: the menu offers presets only
 }
 
 // ---- canvas ----------------------------------------------------------------------------
@@ -403,8 +453,8 @@ void PcfgSweepView::DrawCanvas(Workbench& wb) {
     Poll(wb);
     const ModelSpec model = wb.CurrentModelSpec();
     const std::vector<PcfgCell> cells = CellsOf(m_params.ks, m_params.ws);
-    const int total = static_cast<int>(cells.size()) * m_params.tasks_per_cell *
-                      static_cast<int>(PcfgSweepAlphabetSpecs(m_params).size());
+    const long long total = static_cast<long long>(cells.size()) * m_params.tasks_per_cell *
+                            static_cast<long long>(PcfgSweepAlphabetSpecs(m_params).size());
     complete_ui::HeaderLine("PCFG sweep",
                             model.name + " \u00B7 " + PcfgAlphabetsLabel(PcfgSweepAlphabetSpecs(m_params)) + " \u00B7 " +
                                 WithCommas(total) + " tasks",
@@ -523,7 +573,9 @@ void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float h
     const float column = (ImGui::GetContentRegionAvail().x - first_column) / static_cast<float>(cols);
     const bool narrow = column < ImGui::CalcTextSize("100\u00B100").x + 2 * ImGui::GetStyle().CellPadding.x;
     const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchSame;
-    if (ImGui::BeginTable((std::string(id) + "table").c_str(), static_cast<int>(cols) + 1, flags, ImVec2(-1, 0))) {
+    if (cols + 1 > kMaxTableColumns) {
+        ImGui::TextDisabled("%zu w values: the table shows at most %d; Copy gives all of it", cols, kMaxTableColumns - 1);
+    } else if (ImGui::BeginTable((std::string(id) + "table").c_str(), static_cast<int>(cols) + 1, flags, ImVec2(-1, 0))) {
         ImGui::TableSetupColumn("k \\ w", ImGuiTableColumnFlags_WidthFixed, first_column);
         for (int w : spec.grid.ws) ImGui::TableSetupColumn(std::to_string(w).c_str());
         ImGui::TableHeadersRow();
@@ -740,9 +792,9 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
         p.examples = s.run->spec.grid.task.examples;
         p.seed = r->seed;
         const std::string& alphabet = s.run->spec.alphabets[static_cast<size_t>(m_cell_alphabet)];
-        if (alphabet.rfind("random:", 0) == 0) {
+        if (const auto seed = RandomSeedOf(alphabet); seed && *seed <= static_cast<std::uint64_t>(kMaxSeed)) {
             p.alphabet = "random";
-            p.random_seed = std::stoull(alphabet.substr(7));
+            p.random_seed = *seed;
         } else {
             p.alphabet = alphabet;
         }
@@ -895,10 +947,9 @@ void PcfgSweepView::LoadState(JsonFields& f) {
     m_cell_task = cell_task;
     m_cell_run = -1;
     // A scene with runs shows those; otherwise the store's runs are read on first draw.
-    if (!m_job.Running()) {
-        m_runs.clear();
-        m_primary = m_compare = -1;
-    }
+    // (LoadState is called on a new view: nothing runs yet.)
+    m_runs.clear();
+    m_primary = m_compare = -1;
     m_store_loaded = !m_scene_runs.empty();
 }
 

@@ -57,7 +57,8 @@ public:
     void Predict(Workbench& wb) override { StartRun(wb); }
     void CancelRunning() override { Cancel(); }
 
-    // A run shown in the navigator: stored, or a scene's (kept nowhere).
+    // A run shown in the navigator: stored, or a scene's (kept nowhere). While a
+    // worker runs it, the worker writes run->run.status; the UI reads `status` instead.
     struct Shown {
         std::shared_ptr<PcfgRun> run;
         std::vector<ResultRecord> results;
@@ -91,8 +92,12 @@ private:
         std::uint64_t random_seed = 0;
         int alphabet_count = 1;
     };
-    // Starts `run` (new or resumed) on a worker, stored.
-    void Launch(Workbench& wb, Shown shown, const std::string& verb);
+    // Starts `shown` on a worker, stored: a new run, or (replaces >= 0) the run at
+    // that index of m_runs, resumed. Changes nothing when its model cannot be made.
+    void Launch(Workbench& wb, Shown shown, const std::string& verb, int replaces);
+    // "Use its settings": the run's grid and alphabet into the inspector, if it can
+    // hold them.
+    void UseSettingsOf(Workbench& wb, const Shown& shown);
     // A scene's runs, in place and kept nowhere.
     void RunSceneRuns(Workbench& wb);
     void Select(int primary, int compare);

@@ -150,7 +150,12 @@ TEST_CASE("pcfg run: bad specs and damaged records are refused, naming what is w
                            Bad{[](PcfgRunSpec& s) { s.grid.tasks_per_cell = 0; }, "tasks per cell: expected 1.."},
                            Bad{[](PcfgRunSpec& s) { s.grid.task.examples = -1; }, "examples: expected 0.."},
                            Bad{[](PcfgRunSpec& s) { s.alphabets = {}; }, "alphabets: expected 1..1000"},
-                           Bad{[](PcfgRunSpec& s) { s.alphabets = {"nope"}; }, "alphabet nope:"}}) {
+                           Bad{[](PcfgRunSpec& s) { s.alphabets = {"nope"}; }, "alphabet nope:"},
+                           Bad{[](PcfgRunSpec& s) {
+                                   s.grid.tasks_per_cell = 100000;
+                                   s.alphabets = std::vector<std::string>(20, "digits");
+                               },
+                               "the run would have 18000000 tasks (cells x tasks per cell x alphabets); at most 10000000"}}) {
         PcfgRunSpec spec = SmallSpec();
         bad.change(spec);
         CHECK_THROWS_WITH_AS(PlanPcfgRun(spec), doctest::Contains(bad.message.c_str()), InputError);

@@ -251,3 +251,28 @@ TEST_CASE("pcfg sweep: a server model without a URL is refused before a run is s
     gpm::ExperimentStore store(store_path);
     CHECK(gpm::ListPcfgRuns(store).empty());
 }
+
+TEST_CASE("pcfg sweep: a resume whose model cannot be made keeps the run listed and shown") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-resume-fail");
+    {
+        gpm::ExperimentStore store(store_path);
+        gpm::PcfgRunSpec spec;
+        spec.model.name = "openai:gone";  // no base URL: the model cannot be made
+        spec.grid.ks = {1, 2};
+        spec.grid.ws = {0};
+        spec.grid.tasks_per_cell = 2;
+        gpm::CreatePcfgRun(store, spec);
+    }
+    UiDriver ui(SweepState(SmallGrid()));
+    gpm::PcfgSweepView* view = FindSweep(ui);
+    REQUIRE(view);
+    REQUIRE(view->Runs().size() == 1);
+    CHECK(view->Runs()[0].status == gpm::kRunCancelled);  // marked running by a process that is gone
+    view->ResumeRun(*ui.wb, 0);
+    CHECK_FALSE(view->Running());
+    CHECK_FALSE(ui.wb->Error().empty());
+    REQUIRE(view->Runs().size() == 1);
+    CHECK(view->Primary() == 0);
+    ui.Frame();
+    CHECK(gpm::widgets::FindRecordedItem("pcfg-sweep/heatmap/A"));
+}
