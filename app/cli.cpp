@@ -171,7 +171,7 @@ int RunCli(int argc, char** argv) {
     eval_arc->add_flag("--quiet", eval.quiet, "No progress line");
 
     RunsOptions runs;
-    CLI::App* runs_cmd = app.add_subcommand("runs", "List and export the runs in the experiment store");
+    CLI::App* runs_cmd = app.add_subcommand("runs", "List, export and delete the runs in the experiment store");
     runs_cmd->set_version_flag("--version", std::string("gpm ") + ProgramVersion());
     runs_cmd->require_subcommand(1);
     CLI::App* runs_list = runs_cmd->add_subcommand("list", "One line per run, newest first");
@@ -182,6 +182,9 @@ int RunCli(int argc, char** argv) {
     runs_export->add_option("--format", runs.format, "jsonl or csv")->capture_default_str()->check(CLI::IsMember({"jsonl", "csv"}));
     runs_export->add_option("--out", runs.out, "File to write (default: standard output)");
     runs_export->add_option("--store", runs.store, "Experiment store (default: $GPM_STORE, else $XDG_DATA_HOME/gpm/experiments.sqlite)");
+    CLI::App* runs_delete = runs_cmd->add_subcommand("delete", "Remove a run and its results (the cache keeps its answers)");
+    runs_delete->add_option("run", runs.run, "Run id")->required()->check(kResumeValidator);
+    runs_delete->add_option("--store", runs.store, "Experiment store (default: $GPM_STORE, else $XDG_DATA_HOME/gpm/experiments.sqlite)");
 
     // Command families that register themselves (app/cli_hooks.h).
     CliHooks hooks{app, *eval_cmd, {}};
@@ -224,6 +227,7 @@ int RunCli(int argc, char** argv) {
     }
     if (*runs_list) return RunRunsList(runs);
     if (*runs_export) return RunRunsExport(runs);
+    if (*runs_delete) return RunRunsDelete(runs);
     if (!gui_size.empty()) gui.size = ParseSize(gui_size);
     return RunGui(gui);
 }

@@ -167,4 +167,33 @@ int RunRunsExport(const RunsOptions& o) {
     return kExitOk;
 }
 
+int RunRunsDelete(const RunsOptions& o) {
+    // A slip of the fingers must not delete the newest run: the id is asked for.
+    if (o.run == "last") {
+        std::fprintf(stderr, "gpm runs delete: give the run's id (gpm runs list shows them); delete does not take last\n");
+        return kExitBadInput;
+    }
+    try {
+        const std::string path = ResolveStorePath(o.store);
+        if (!std::filesystem::exists(path)) {
+            std::fprintf(stderr, "gpm runs delete: no experiment store at %s\n", path.c_str());
+            return kExitBadInput;
+        }
+        ExperimentStore store(path);
+        const std::optional<RunRecord> run = store.FindRun(o.run);
+        if (!run) {
+            std::fprintf(stderr, "gpm runs delete: no run \"%s\" in %s\n", o.run.c_str(), path.c_str());
+            return kExitBadInput;
+        }
+        const int results = store.Stats(run->id).done;
+        store.DeleteRun(run->id);
+        std::printf("deleted run %s (%s %s, %d results) from %s\n", run->id.c_str(), run->family.c_str(),
+                    run->model.c_str(), results, path.c_str());
+        return kExitOk;
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "gpm runs delete: %s\n", e.what());
+        return kExitFailure;
+    }
+}
+
 }  // namespace gpm

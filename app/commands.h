@@ -71,12 +71,14 @@ int RunEvalArc(const EvalArcOptions& options);
 struct RunsOptions {
     std::string store;            // as EvalArcOptions::store
     int limit = 0;                // list: the newest N; 0 = all
-    std::string run = "last";     // export
+    std::string run = "last";     // export; delete
     std::string format = "jsonl"; // export: jsonl | csv
     std::string out;              // export: "" or "-" = stdout
 };
 int RunRunsList(const RunsOptions& options);
 int RunRunsExport(const RunsOptions& options);
+// `gpm runs delete RUN`: the run and its results (an id, never "last").
+int RunRunsDelete(const RunsOptions& options);
 
 struct GuiOptions {
     std::string scene;

@@ -144,6 +144,7 @@ enum StatementId {
     kFindCached,
     kPutCached,
     kCacheSize,
+    kDeleteRun,
     kStatementCount
 };
 
@@ -309,6 +310,7 @@ ExperimentStore::ExperimentStore(const std::string& path) : m_path(path) {
             "INSERT OR REPLACE INTO cache (key, prompt_hash, model, server, completions, created_at)"
             " VALUES (?1, ?2, ?3, ?4, ?5, ?6)";
         statements[kCacheSize] = "SELECT COUNT(*) FROM cache";
+        statements[kDeleteRun] = "DELETE FROM runs WHERE id = ?1";  // its results go with it (ON DELETE CASCADE)
         for (const auto& sql : statements) m_statements.push_back(std::make_unique<Statement>(m_db, sql.c_str()));
     } catch (const std::exception& e) {
         m_statements.clear();
@@ -380,6 +382,14 @@ void ExperimentStore::SetRunStatus(const std::string& id, const std::string& sta
     Use use(Prepared(kSetStatus).Get());
     use.Text(1, id).Text(2, status).Text(3, now);
     if (use.Step() != SQLITE_DONE) Fail("cannot set the status of run " + id);
+}
+
+bool ExperimentStore::DeleteRun(const std::string& id) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    Use use(Prepared(kDeleteRun).Get());
+    use.Text(1, id);
+    if (use.Step() != SQLITE_DONE) Fail("cannot delete run " + id);
+    return sqlite3_changes(m_db) > 0;
 }
 
 void ExperimentStore::SetItemCount(const std::string& id, int item_count) {

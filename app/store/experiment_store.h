@@ -109,6 +109,9 @@ public:
     std::optional<RunRecord> FindRun(const std::string& id_or_last, const std::string& family = "");
     void SetRunStatus(const std::string& id, const std::string& status);
     void SetItemCount(const std::string& id, int item_count);
+    // Removes a run and every result of it (the completion cache keeps its answers);
+    // false when there is no such run.
+    bool DeleteRun(const std::string& id);
     // Newest first; limit 0 = all.
     std::vector<RunListing> ListRuns(int limit = 0);
     RunStats Stats(const std::string& run_id);

@@ -15,6 +15,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/commands_pcfg.h"
+#include "app/keys.h"
 #include "app/panels/panels.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/views/complete_common.h"
@@ -409,6 +410,9 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
             if (ImGui::MenuItem("Resume", nullptr, false, s.stored && s.status == kRunCancelled && !m_job.Running()))
                 resume = index;
             if (ImGui::MenuItem("Use its settings")) use_settings = index;
+            ImGui::Separator();
+            if (ImGui::MenuItem("Delete run...", nullptr, false, s.stored && s.run->run.id != m_running_id))
+                m_delete_id = s.run->run.id;
             ImGui::EndPopup();
         }
         ImGui::SameLine();
@@ -416,6 +420,64 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
     }
     if (use_settings >= 0) UseSettingsOf(wb, m_runs[static_cast<size_t>(use_settings)]);
     if (resume >= 0) ResumeRun(wb, resume);
+    DrawDeletePopup(wb);
+}
+
+void PcfgSweepView::DrawDeletePopup(Workbench& wb) {
+    if (m_delete_id.empty()) return;
+    if (!ImGui::IsPopupOpen("Delete run?")) {
+        ImGui::OpenPopup("Delete run?");
+        ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+    }
+    if (!ImGui::BeginPopupModal("Delete run?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+    const auto it = std::find_if(m_runs.begin(), m_runs.end(), [&](const Shown& s) { return s.run->run.id == m_delete_id; });
+    if (it == m_runs.end()) {
+        m_delete_id.clear();
+        ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+        return;
+    }
+    ImGui::Text("Delete run %s, %s, with its %s results?", m_delete_id.c_str(), RunTitle(*it).c_str(),
+                WithCommas(DoneCount(*it)).c_str());
+    ImGui::TextDisabled("This cannot be undone. The completion cache keeps its answers.");
+    if (ImGui::Button("Delete")) {
+        DeleteRun(wb, static_cast<int>(it - m_runs.begin()));
+        m_delete_id.clear();
+        ImGui::CloseCurrentPopup();
+    }
+    widgets::RecordItem("pcfg-sweep/delete/confirm");
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) {
+        m_delete_id.clear();
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+}
+
+void PcfgSweepView::DeleteRun(Workbench& wb, int index) {
+    if (index < 0 || index >= static_cast<int>(m_runs.size())) return;
+    const Shown& shown = m_runs[static_cast<size_t>(index)];
+    if (!shown.stored) return wb.SetError("a scene's run is not stored: there is nothing to delete");
+    if (shown.run->run.id == m_running_id) return wb.SetError("the run is running: cancel it first (Esc)");
+    ExperimentStore* store = wb.Store();
+    if (!store) return;
+    const std::string id = shown.run->run.id;
+    try {
+        store->DeleteRun(id);
+    } catch (const StoreError& e) {
+        return wb.SetError("cannot delete run " + id + ": " + e.what());
+    }
+    const std::string primary = m_selected_id == id ? "" : m_selected_id, compared = m_compared_id == id ? "" : m_compared_id;
+    m_runs.erase(m_runs.begin() + index);
+    const auto find = [&](const std::string& run_id) {
+        for (size_t i = 0; i < m_runs.size(); ++i)
+            if (!run_id.empty() && m_runs[i].run->run.id == run_id) return static_cast<int>(i);
+        return -1;
+    };
+    m_cell_run = -1;
+    const int p = find(primary);
+    Select(p >= 0 ? p : (m_runs.empty() ? -1 : 0), find(compared));
+    wb.SetStatus("deleted PCFG run " + id);
 }
 
 void PcfgSweepView::UseSettingsOf(Workbench& wb, const Shown& s) {

@@ -74,6 +74,9 @@ public:
     void ResumeRun(Workbench& wb, int index);
     void Cancel();
     bool Running() const { return m_job.Running(); }
+    // Removes a stored run (index into Runs()) from the store and the list; not the
+    // one running. The navigator asks first ("Delete run...").
+    void DeleteRun(Workbench& wb, int index);
     // Reads the store's PCFG runs again (the one running stays).
     void ReloadStoredRuns(Workbench& wb);
 
@@ -103,6 +106,7 @@ private:
     void Select(int primary, int compare);
 
     void DrawRunColumn(Workbench& wb, int index, float width, float height, const char* id);
+    void DrawDeletePopup(Workbench& wb);
     void DrawCellTasks(Workbench& wb);
 
     PcfgSweepParams m_params;
@@ -117,6 +121,8 @@ private:
 
     // The selected cell (prompt pane) and task in it.
     int m_cell_run = -1, m_cell_k = -1, m_cell_w = -1, m_cell_alphabet = 0, m_cell_task = -1;
+
+    std::string m_delete_id;  // the run the "Delete run?" popup asks about
 
     JobRunner<ResultRecord> m_job;
     std::shared_ptr<SweepModelChain> m_chain;

@@ -328,3 +328,28 @@ TEST_CASE("eval arc --context: prompts that leave too little room are reported a
     CHECK(gpm::test::LineCount(r.err) == 1);
     CHECK(r.err.find("no_such_encoding") != std::string::npos);
 }
+
+TEST_CASE("runs delete: the run and its results go; last and unknown ids exit 2") {
+    TempDir dir;
+    const std::string store_path = dir / "s.sqlite";
+    const auto first = RunGpm({"eval", "arc", "--store", store_path, "--quiet", "--out", dir / "a.jsonl"}, dir.Path());
+    const auto second = RunGpm({"eval", "arc", "--store", store_path, "--quiet", "--out", dir / "b.jsonl"}, dir.Path());
+    REQUIRE(first.code == 0);
+    REQUIRE(second.code == 0);
+    const std::string id = RunIdOf(first.out);
+    const auto r = RunGpm({"runs", "delete", id, "--store", store_path}, dir.Path());
+    CHECK(r.code == 0);
+    CHECK(r.out.find("deleted run " + id) != std::string::npos);
+    {
+        ExperimentStore store(store_path);
+        CHECK_FALSE(store.FindRun(id).has_value());
+        CHECK(store.Results(id).empty());
+        CHECK(store.FindRun(RunIdOf(second.out)).has_value());
+    }
+    for (const std::string& bad : {std::string("last"), id, std::string("20990101-000000-0000")}) {
+        const auto b = RunGpm({"runs", "delete", bad, "--store", store_path}, dir.Path());
+        CAPTURE(b.err);
+        CHECK(b.code == 2);
+        CHECK(gpm::test::LineCount(b.err) == 1);
+    }
+}

@@ -403,3 +403,24 @@ TEST_CASE("CachingModel: temperature > 0 and --no-cache bypass it; failures are 
     CHECK(automatic.Complete(greedy)[0].cached);
     CHECK(inner.calls == 8);
 }
+
+TEST_CASE("store: DeleteRun removes the run and its results, keeps the cache and other runs") {
+    gpm::test::TempDir dir;
+    gpm::ExperimentStore store(dir / "s.sqlite");
+    gpm::RunRecord a = store.CreateRun(gpm::RunRecord{});
+    gpm::RunRecord b = store.CreateRun(gpm::RunRecord{});
+    for (const gpm::RunRecord* run : {&a, &b}) {
+        gpm::ResultRecord r;
+        r.run_id = run->id;
+        r.item_key = "x:0";
+        CHECK(store.InsertResult(r));
+    }
+    store.PutCached(7, "builtin:identity", "builtin", "h", "[]");
+    CHECK(store.DeleteRun(a.id));
+    CHECK_FALSE(store.FindRun(a.id).has_value());
+    CHECK(store.Results(a.id).empty());
+    CHECK(store.Results(b.id).size() == 1);
+    CHECK(store.CacheSize() == 1);
+    CHECK_FALSE(store.DeleteRun(a.id));  // gone already
+    CHECK_FALSE(store.DeleteRun("no-such-run"));
+}

@@ -276,3 +276,25 @@ TEST_CASE("pcfg sweep: a resume whose model cannot be made keeps the run listed 
     ui.Frame();
     CHECK(gpm::widgets::FindRecordedItem("pcfg-sweep/heatmap/A"));
 }
+
+TEST_CASE("pcfg sweep: deleting a run removes it from the store and the list; the selection follows") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-delete");
+    UiDriver ui(SweepState(SmallGrid(), "builtin:identity"));
+    gpm::PcfgSweepView* view = FindSweep(ui);
+    REQUIRE(view);
+    ui.Click("pcfg-sweep/run");
+    WaitForSweep(ui, *view);
+    ui.Click("pcfg-sweep/run");
+    WaitForSweep(ui, *view);
+    REQUIRE(view->Runs().size() == 2);
+    const std::string kept = view->Runs()[1].run->run.id, gone = view->Runs()[0].run->run.id;
+    view->DeleteRun(*ui.wb, 0);  // the one shown
+    REQUIRE(view->Runs().size() == 1);
+    CHECK(view->Runs()[0].run->run.id == kept);
+    CHECK(view->Primary() == 0);
+    ui.Frame();
+    gpm::ExperimentStore store(store_path);
+    CHECK_FALSE(store.FindRun(gone).has_value());
+    CHECK(store.Results(gone).empty());
+    CHECK(gpm::ListPcfgRuns(store).size() == 1);
+}
