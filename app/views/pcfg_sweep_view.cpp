@@ -260,7 +260,10 @@ void PcfgSweepView::Poll(Workbench& wb) {
         if (it != m_runs.end()) {
             it->status = DoneCount(*it) >= it->run->Total() ? kRunFinished : kRunCancelled;
             const std::vector<double> averages = Averages(it->summaries);
-            std::string status = "PCFG run " + it->run->run.id + ": average " + FormatMeanSd(averages) + "% over cells";
+            char average[48];
+            std::snprintf(average, sizeof average, "%.1f", averages.empty() ? 0.0 : averages[0]);
+            std::string status = "PCFG run " + it->run->run.id + ": average " +
+                                 (averages.size() > 1 ? FormatMeanSd(averages) : std::string(average)) + "% over cells";
             if (it->status == kRunCancelled) status += " (cancelled: right-click the run > Resume continues it)";
             if (m_chain) status += "; " + std::to_string(m_chain->Cache().Hits()) + " from the cache";
             wb.SetStatus(status);
@@ -413,6 +416,7 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
             ImGui::Separator();
             if (ImGui::MenuItem("Delete run...", nullptr, false, s.stored && s.run->run.id != m_running_id))
                 m_delete_id = s.run->run.id;
+            widgets::RecordItem("pcfg-sweep/delete");
             ImGui::EndPopup();
         }
         ImGui::SameLine();

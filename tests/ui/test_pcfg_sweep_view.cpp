@@ -298,3 +298,26 @@ TEST_CASE("pcfg sweep: deleting a run removes it from the store and the list; th
     CHECK(store.Results(gone).empty());
     CHECK(gpm::ListPcfgRuns(store).size() == 1);
 }
+
+TEST_CASE("pcfg sweep: right-click > Delete run... asks first; Delete removes the run") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-delete-menu");
+    UiDriver ui(SweepState(SmallGrid(), "builtin:identity"));
+    gpm::PcfgSweepView* view = FindSweep(ui);
+    REQUIRE(view);
+    ui.Click("pcfg-sweep/run");
+    WaitForSweep(ui, *view);
+    REQUIRE(view->Runs().size() == 1);
+    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
+    ui.Frame();
+    ui.IO().MouseDown[1] = true;
+    ui.Frame();
+    ui.IO().MouseDown[1] = false;
+    ui.Frame();
+    ui.Click("pcfg-sweep/delete");
+    ui.Frame();
+    CHECK(view->Runs().size() == 1);  // not before the answer
+    ui.Click("pcfg-sweep/delete/confirm");
+    CHECK(view->Runs().empty());
+    gpm::ExperimentStore store(store_path);
+    CHECK(gpm::ListPcfgRuns(store).empty());
+}
