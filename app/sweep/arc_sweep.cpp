@@ -16,6 +16,7 @@
 
 #include "app/store/stable_hash.h"
 #include "app/sweep/model_wrappers.h"
+#include "app/sweep/run_params.h"
 #include "app/version.h"
 #include "tasks/transform/arc_constraint.h"
 #include "tasks/core/error.h"
@@ -61,13 +62,8 @@ RunRecord RunRecordOf(const ArcSweepSpec& spec, const std::string& source_path, 
     run.model = spec.model.name;
     run.server = ServerLabel(spec.model);
     json params = json::object();
-    params["temperature"] = spec.params.temperature;
-    params["top_p"] = spec.params.top_p;
-    params["max_tokens"] = spec.params.max_tokens;
-    params["seed"] = spec.params.seed;
+    WriteSamplingParams(params, spec.params, spec.model);
     params["samples"] = spec.params.samples;
-    params["logprobs"] = spec.params.logprobs;
-    params["endpoint"] = Endpoint(spec.model);
     params["limit"] = spec.limit;
     params["tasks"] = spec.task_ids;
     params["constrain"] = spec.constrain;
@@ -94,17 +90,11 @@ ArcSweepSpec SpecOf(const RunRecord& run) {
         if (params.contains("constrain")) spec.constrain = params.at("constrain").get<bool>();
         spec.model.name = run.model;
         if (run.server != "builtin") spec.model.base_url = run.server;
-        if (const std::string endpoint = params.at("endpoint").get<std::string>(); !endpoint.empty())
-            spec.model.endpoint = endpoint;
         spec.format = run.format;
         spec.alphabet =
             Alphabet(alphabet.at("tokens").get<std::vector<std::string>>(), alphabet.at("name").get<std::string>());
-        spec.params.temperature = params.at("temperature").get<double>();
-        spec.params.top_p = params.at("top_p").get<double>();
-        spec.params.max_tokens = params.at("max_tokens").get<int>();
-        spec.params.seed = params.at("seed").get<std::uint64_t>();
+        ReadSamplingParams(params, spec.params, spec.model);
         spec.params.samples = params.at("samples").get<int>();
-        spec.params.logprobs = params.at("logprobs").get<int>();
     } catch (const json::exception& e) {
         throw InputError("run " + run.id + ": its stored settings are damaged (" + e.what() + ")");
     }

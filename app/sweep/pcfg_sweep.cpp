@@ -13,6 +13,7 @@
 
 #include "app/store/stable_hash.h"
 #include "app/sweep/arc_sweep.h"
+#include "app/sweep/run_params.h"
 #include "app/version.h"
 #include "tasks/core/error.h"
 #include "tasks/prompt/alphabet_presets.h"
@@ -86,12 +87,7 @@ RunRecord RunRecordOf(const PcfgRun& plan) {
     run.model = spec.model.name;
     run.server = ServerLabel(spec.model);
     json params = json::object();
-    params["temperature"] = spec.params.temperature;
-    params["top_p"] = spec.params.top_p;
-    params["max_tokens"] = spec.params.max_tokens;
-    params["seed"] = spec.params.seed;
-    params["logprobs"] = spec.params.logprobs;
-    params["endpoint"] = IsBuiltinModel(spec.model) ? "" : spec.model.endpoint;
+    WriteSamplingParams(params, spec.params, spec.model);
     params["ks"] = spec.grid.ks;
     params["ws"] = spec.grid.ws;
     params["tasks_per_cell"] = spec.grid.tasks_per_cell;
@@ -181,13 +177,7 @@ PcfgRun ReopenPcfgRun(const RunRecord& record) {
         const json seeds = json::parse(record.seeds);
         spec.model.name = record.model;
         if (record.server != "builtin") spec.model.base_url = record.server;
-        if (const std::string endpoint = params.at("endpoint").get<std::string>(); !endpoint.empty())
-            spec.model.endpoint = endpoint;
-        spec.params.temperature = params.at("temperature").get<double>();
-        spec.params.top_p = params.at("top_p").get<double>();
-        spec.params.max_tokens = params.at("max_tokens").get<int>();
-        spec.params.seed = params.at("seed").get<std::uint64_t>();
-        spec.params.logprobs = params.at("logprobs").get<int>();
+        ReadSamplingParams(params, spec.params, spec.model);
         spec.grid.ks = params.at("ks").get<std::vector<int>>();
         spec.grid.ws = params.at("ws").get<std::vector<int>>();
         spec.grid.tasks_per_cell = params.at("tasks_per_cell").get<int>();
