@@ -39,12 +39,15 @@ target_compile_definitions(gpm_tasks PUBLIC GPM_VERSION="${PROJECT_VERSION}")
 enable_testing()
 
 file(GLOB GPM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS tests/unit/*.cpp)
-add_executable(gpm_unit_tests ${GPM_UNIT_TEST_SOURCES})
+add_executable(gpm_unit_tests tests/test_main.cpp ${GPM_UNIT_TEST_SOURCES})
 target_link_libraries(gpm_unit_tests PRIVATE gpm_tasks doctest::doctest)
 target_compile_options(gpm_unit_tests PRIVATE ${GPM_WARNINGS})
 target_compile_definitions(gpm_unit_tests PRIVATE
   GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME unit COMMAND gpm_unit_tests)
+# A test executable exits 77 when checks were skipped for something missing
+# (tests/skip.h): CTest says "Skipped"; under CI=true a skip fails instead.
+set_tests_properties(unit PROPERTIES SKIP_RETURN_CODE 77)
 
 if(GPM_UNIT_TESTS_ONLY)
   return()
@@ -99,7 +102,7 @@ target_link_libraries(gpm PRIVATE gpm_app)
 # ---- tests that need ImGui and GL ---------------------------------------------------
 file(GLOB GPM_UI_TEST_SOURCES CONFIGURE_DEPENDS tests/ui/*.cpp tests/golden/*.cpp)
 if(GPM_UI_TEST_SOURCES)
-  add_executable(gpm_ui_tests ${GPM_UI_TEST_SOURCES})
+  add_executable(gpm_ui_tests tests/test_main.cpp ${GPM_UI_TEST_SOURCES})
   target_link_libraries(gpm_ui_tests PRIVATE gpm_app doctest::doctest)
   target_compile_options(gpm_ui_tests PRIVATE ${GPM_WARNINGS})
   target_compile_definitions(gpm_ui_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -109,30 +112,38 @@ if(GPM_UI_TEST_SOURCES)
   find_program(XVFB_RUN xvfb-run REQUIRED)
   add_test(NAME window COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:gpm_ui_tests> --test-case=window*)
   # Sweeps from the window store their runs here, never in the user's store.
-  set_tests_properties(ui window PROPERTIES ENVIRONMENT "GPM_STORE=${CMAKE_BINARY_DIR}/test-store-ui.sqlite")
+  # The ui test runs without a display, whatever the machine has, so that its
+  # offscreen and "no display" cases are the same everywhere.
+  set_tests_properties(ui PROPERTIES
+    ENVIRONMENT "GPM_STORE=${CMAKE_BINARY_DIR}/test-store-ui.sqlite;DISPLAY=;WAYLAND_DISPLAY="
+    SKIP_RETURN_CODE 77)
+  set_tests_properties(window PROPERTIES ENVIRONMENT "GPM_STORE=${CMAKE_BINARY_DIR}/test-store-ui.sqlite"
+    SKIP_RETURN_CODE 77)
 endif()
 
 file(GLOB GPM_HTTP_TEST_SOURCES CONFIGURE_DEPENDS tests/http/*.cpp)
 if(GPM_HTTP_TEST_SOURCES AND HTTPLIB_FOUND)
-  add_executable(gpm_http_tests ${GPM_HTTP_TEST_SOURCES})
+  add_executable(gpm_http_tests tests/test_main.cpp ${GPM_HTTP_TEST_SOURCES})
   target_link_libraries(gpm_http_tests PRIVATE gpm_app doctest::doctest PkgConfig::HTTPLIB)
   target_compile_options(gpm_http_tests PRIVATE ${GPM_WARNINGS})
   # test_eval_server runs the gpm executable against the loopback server.
   target_compile_definitions(gpm_http_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GPM_EXE="$<TARGET_FILE:gpm>")
   add_dependencies(gpm_http_tests gpm)
   add_test(NAME http COMMAND gpm_http_tests)
+  set_tests_properties(http PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # The experiment store, the sweep runner and `gpm eval arc` / `gpm runs` end to end.
 file(GLOB GPM_STORE_TEST_SOURCES CONFIGURE_DEPENDS tests/store/*.cpp)
 if(GPM_STORE_TEST_SOURCES)
-  add_executable(gpm_store_tests ${GPM_STORE_TEST_SOURCES})
+  add_executable(gpm_store_tests tests/test_main.cpp ${GPM_STORE_TEST_SOURCES})
   target_link_libraries(gpm_store_tests PRIVATE gpm_app doctest::doctest)
   target_compile_options(gpm_store_tests PRIVATE ${GPM_WARNINGS})
   target_compile_definitions(gpm_store_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GPM_BINARY_DIR="${CMAKE_BINARY_DIR}" GPM_EXE="$<TARGET_FILE:gpm>")
   add_dependencies(gpm_store_tests gpm)
   add_test(NAME store COMMAND gpm_store_tests)
+  set_tests_properties(store PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # ---- benchmarks (scripts/bench, never CI) ------------------------------------------

@@ -25,7 +25,7 @@ struct SnapshotOptions {
     bool show_truth = false;
     std::optional<render::Size> size;
     std::string out;
-    int frames = 2;
+    int frames = 3;  // the third frame is the first whose scrollbars fit their content
     bool timings = false;  // print how long each phase took
 };
 int RunSnapshot(const SnapshotOptions& options);

@@ -16,7 +16,7 @@ struct SnapshotTimings {
     double load_ms = 0, context_ms = 0, first_frame_ms = 0, frames_ms = 0, capture_ms = 0;
     int frames = 0;
 };
-render::Image RenderSceneOffscreen(const AppState& state, const std::string& arc_dir, int frames = 2,
+render::Image RenderSceneOffscreen(const AppState& state, const std::string& arc_dir, int frames = 3,
                                    SnapshotTimings* timings = nullptr);
 
 }  // namespace gpm

@@ -107,6 +107,11 @@ bool IsRetryable(const HttpResponse& r) {
 
 }  // namespace
 
+double RetryBackoffSeconds(const OpenAiConfig& config, int attempt, Rng& rng) {
+    const double step = std::min(config.backoff_max_s, config.backoff_initial_s * std::ldexp(1.0, attempt));
+    return step * (0.5 + 0.5 * rng.Unit());  // "equal jitter": never less than half the step
+}
+
 OpenAiModel::CallResult OpenAiModel::Call(bool post, const std::string& url, const std::string& body,
                                           const std::string& key, int max_retries, std::uint64_t generation,
                                           Deadline deadline, std::uint64_t jitter_seed) {
@@ -145,8 +150,7 @@ OpenAiModel::CallResult OpenAiModel::Call(bool post, const std::string& url, con
         }
         if (!result.retryable || attempt >= max_retries || result.out_of_time) return result;
 
-        const double step = std::min(m_config.backoff_max_s, m_config.backoff_initial_s * std::ldexp(1.0, attempt));
-        double wait = step * (0.5 + 0.5 * rng.Unit());  // "equal jitter": never less than half the step
+        double wait = RetryBackoffSeconds(m_config, attempt, rng);
         const bool asked = r.status == TransferStatus::Answered && r.http_status == 429 && r.retry_after_s >= 0;
         if (asked) wait = std::max(wait, r.retry_after_s);
         const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait));

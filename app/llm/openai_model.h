@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/llm/openai_protocol.h"
+#include "tasks/core/rng.h"
 #include "tasks/model/model.h"
 
 namespace gpm {
@@ -41,6 +42,11 @@ struct OpenAiConfig {
     VllmConstraintSpelling vllm_constraints = VllmConstraintSpelling::StructuredOutputs;
     int vllm_prompt_logprobs = 0;  // vLLM prompt_logprobs, 0 = not asked
 };
+
+// The wait before the retry that follows attempt `attempt` (0 for the first):
+// backoff_initial_s doubled per attempt, capped at backoff_max_s, times an "equal
+// jitter" factor in [0.5, 1) drawn from rng, so waits never collapse to zero.
+double RetryBackoffSeconds(const OpenAiConfig& config, int attempt, Rng& rng);
 
 struct ModelListResult {
     std::vector<std::string> models;

@@ -13,6 +13,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/panels/panels.h"
+#include "app/ui/latency_text.h"
 #include "app/panels/ui_symbols.h"
 #include "app/tokenizer_source.h"
 #include "app/workbench.h"
@@ -319,7 +320,8 @@ void DrawPromptPane(Workbench& wb) {
         return;
     }
     ImGui::SameLine();
-    ImGui::TextDisabled("%s, %.1f ms%s%s", wb.State().model.name.c_str(), tr->completion.latency_ms,
+    ImGui::TextDisabled("%s, %s%s%s", wb.State().model.name.c_str(),
+                        ui::LatencyText(wb.State().model.name, tr->completion.latency_ms).c_str(),
                         tr->completion.finish_reason.empty() ? "" : (", " + tr->completion.finish_reason).c_str(),
                         tr->completion.cached ? ", from the cache" : "");
     if (!tr->completion.error.empty()) ImGui::TextColored(kRed, "model error: %s", tr->completion.error.c_str());

@@ -15,6 +15,7 @@
 #include "app/workbench.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
+#include "tasks/model/builtin_models.h"
 #include "widgets/item_registry.h"
 
 namespace gpm::complete_ui {
@@ -145,7 +146,7 @@ bool ModelPicker(Workbench& wb, const char* id, std::string& model) {
     }
     widgets::RecordItem(std::string(id) + "/model");
     ImGui::PopID();
-    if (model.rfind("builtin:", 0) == 0) {
+    if (IsBuiltinModelName(model)) {
         ImGui::PushTextWrapPos(0);
         ImGui::TextDisabled("A built-in baseline, not a language model: it runs in process%s.",
                             model == "builtin:sinefit" ? " and fits a sinusoid to the context by least squares" : "");
@@ -299,7 +300,9 @@ std::string SummaryLine(const TrialSummary& s) {
     return buffer;
 }
 
-void TrialTable(const char* id, const std::vector<TrialResult>& trials, int& selected, float height) {
+void TrialTable(const char* id, const std::vector<TrialResult>& trials, const std::string& model, int& selected,
+                float height) {
+    const bool in_process = IsBuiltinModelName(model);
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
                                   ImGuiTableFlags_SizingStretchProp;
     // A narrow table keeps the columns that matter: trial, DTW, MAE, invalid.
@@ -362,7 +365,12 @@ void TrialTable(const char* id, const std::vector<TrialResult>& trials, int& sel
             if (!t.completion.error.empty()) ImGui::TextColored(kRed, "error");
             else ImGui::TextUnformatted(t.completion.finish_reason.c_str());
             ImGui::TableNextColumn();
-            ImGui::Text("%.1f", t.completion.latency_ms);
+            if (in_process) {
+                ImGui::TextDisabled("-");
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("an in-process baseline: no request was timed");
+            } else {
+                ImGui::Text("%.1f", t.completion.latency_ms);
+            }
         }
     }
     ImGui::EndTable();

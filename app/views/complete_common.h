@@ -77,7 +77,10 @@ void HeaderLine(const std::string& title, const std::string& detail, float reser
 bool RunButton(const char* record_as, bool running, bool* cancel, const char* label = "Run (F5)");
 // The per-trial table (trial, DTW, MAE, MSE, invalid %, finish) with the median row.
 // `selected` is the highlighted trial (-1 = none); clicking a row selects it.
-void TrialTable(const char* id, const std::vector<TrialResult>& trials, int& selected, float height);
+// `model` names what produced the trials: a baseline's wall-clock milliseconds are
+// not shown (they say nothing about a model, and would make snapshots differ).
+void TrialTable(const char* id, const std::vector<TrialResult>& trials, const std::string& model, int& selected,
+                float height);
 // "median DTW 12.3 (mean 13.1 ± 2.0 over 11 trials), 0.0% invalid" or "not run".
 std::string SummaryLine(const TrialSummary& summary);
 

@@ -177,7 +177,7 @@ void LoopsView::DrawCanvas(Workbench& wb) {
     if (!m_trials.empty()) {
         if (side) ImGui::SameLine();
         ImGui::BeginGroup();
-        TrialTable("##loops_trials", m_trials, m_selected, table_h);
+        TrialTable("##loops_trials", m_trials, m_trials_model, m_selected, table_h);
         ImGui::EndGroup();
     }
 }

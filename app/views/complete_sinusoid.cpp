@@ -177,7 +177,7 @@ void SinusoidView::DrawCanvas(Workbench& wb) {
         widgets::EndPlot();
         widgets::RecordItem("sinusoid/plot");
     }
-    if (!m_trials.empty()) TrialTable("##sinusoid_trials", m_trials, m_selected, table_h);
+    if (!m_trials.empty()) TrialTable("##sinusoid_trials", m_trials, m_trials_model, m_selected, table_h);
 }
 
 // ---- inspector -------------------------------------------------------------------------

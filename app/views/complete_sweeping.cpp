@@ -224,7 +224,7 @@ void SweepingView::DrawCanvas(Workbench& wb) {
                 ImGui::TextDisabled("Values are binned to 0..100 per dimension");
                 ImGui::TextDisabled("over the whole demonstration.");
             } else {
-                TrialTable("##sweeping_trials", m_trials, m_selected, cell_h - 4.0f);
+                TrialTable("##sweeping_trials", m_trials, m_trials_model, m_selected, cell_h - 4.0f);
             }
             ImGui::EndChild();
             continue;

@@ -3,6 +3,7 @@
 // Index: parameters | runs (start, resume, poll, store) | navigator | canvas |
 // inspector | prompt pane | scene state
 #include "app/views/pcfg_sweep_view.h"
+#include "app/ui/latency_text.h"
 
 #include <algorithm>
 #include <charconv>
@@ -887,8 +888,9 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
     if (!r->completion.error.empty()) complete_ui::WrappedText(kRed, "model error: " + r->completion.error);
     else if (r->completion.text.empty()) ImGui::TextDisabled("(empty%s)", r->completion.finish_reason == "no_program" ? ": no program found" : "");
     else complete_ui::MonoText(wb, r->completion.text);
-    ImGui::TextDisabled("finish %s, %.1f ms%s", r->completion.finish_reason.empty() ? "-" : r->completion.finish_reason.c_str(),
-                        r->completion.latency_ms, r->completion.cached ? ", from the cache" : "");
+    ImGui::TextDisabled("finish %s, %s%s", r->completion.finish_reason.empty() ? "-" : r->completion.finish_reason.c_str(),
+                        ui::LatencyText(s.run->spec.model.name, r->completion.latency_ms).c_str(),
+                        r->completion.cached ? ", from the cache" : "");
     ImGui::EndChild();
 }
 

@@ -3,6 +3,7 @@
 // Index: parameters | chips | generation and prediction | navigator | canvas |
 // inspector | prompt pane | scene state
 #include "app/views/pcfg_view.h"
+#include "app/ui/latency_text.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -672,9 +673,8 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     // Two items, so that a narrow pane moves the time to its own line instead of
     // wrapping it at its decimal point.
     ImGui::TextDisabled("finish %s", r.completion.finish_reason.empty() ? "-" : r.completion.finish_reason.c_str());
-    char latency[32];
-    std::snprintf(latency, sizeof latency, "%.1f ms", r.completion.latency_ms);
-    if (!SameLineIfFits(latency)) ImGui::TextDisabled("%s", latency);
+    const std::string latency = ui::LatencyText(m_result_model, r.completion.latency_ms);
+    if (!SameLineIfFits(latency.c_str())) ImGui::TextDisabled("%s", latency.c_str());
     if (!r.completion.tokens.empty()) {
         double sum = 0;
         for (const TokenLogprob& t : r.completion.tokens) sum += t.logprob;

@@ -20,6 +20,9 @@
 
 namespace gpm {
 
+// "builtin:..." names an in-process baseline; anything else a server model.
+inline bool IsBuiltinModelName(std::string_view name) { return name.substr(0, 8) == "builtin:"; }
+
 std::vector<std::string> BuiltinModelNames();
 // nullptr when the name is not a built-in.
 std::unique_ptr<Model> CreateBuiltinModel(std::string_view name);

@@ -3,6 +3,7 @@
 // slot, waiting for a rate token, sleeping before a retry).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -85,16 +86,27 @@ TEST_CASE("concurrency: the requests-per-minute budget is shared by all threads"
     OpenAiConfig config = FastConfig(server.BaseUrl());
     config.concurrency = 8;
     config.requests_per_minute = 1200;  // 20 per second, a burst of 20
+    std::mutex mutex;
+    std::vector<Clock::time_point> arrivals;
+    server.SetBehaviour([&](int, const httplib::Request&, httplib::Response&) {
+        std::lock_guard lock(mutex);
+        arrivals.push_back(Clock::now());
+    });
     OpenAiModel model(config);
-    const auto start = Clock::now();
     const auto outcomes = RunThreads(model, 8, 5);  // 40 requests: 20 at once, 20 over one second
-    const double ms = MillisecondsSince(start);
     for (const auto& o : outcomes) CHECK(o.completions[0].error.empty());
-    CHECK(ms >= 900);
-    CHECK(ms < 3000);
+    // The budget's wait, as a lower bound on what the server saw (never an upper bound:
+    // a busy machine only makes it longer).
+    std::lock_guard lock(mutex);
+    REQUIRE(arrivals.size() >= 40);
+    std::sort(arrivals.begin(), arrivals.end());
+    CHECK(Ms(arrivals[39] - arrivals[0]) >= 900);
 }
 
-TEST_CASE("concurrency: Cancel() ends requests in flight and waiting for a slot within 100 ms") {
+// Cancel is checked by what it returns and in which order; how fast it is, is
+// BM_CancelLatency (tests/bench/bench_http.cpp). The bounds below are hang guards:
+// far below the server's sleep or the backoff that a missed cancel would wait out.
+TEST_CASE("concurrency: Cancel() ends requests in flight and waiting for a slot") {
     FakeOpenAiServer server;
     server.SetBehaviour([&](int, const httplib::Request&, httplib::Response&) { server.Sleep(5000); });
     OpenAiConfig config = FastConfig(server.BaseUrl());
@@ -111,21 +123,20 @@ TEST_CASE("concurrency: Cancel() ends requests in flight and waiting for a slot 
     for (const auto& o : outcomes) {
         REQUIRE(o.completions.size() == 1);
         CHECK(o.completions[0].error == "cancelled");
-        CHECK(Ms(o.returned - cancelled_at) < 100);
+        CHECK(o.returned >= cancelled_at);
+        CHECK(Ms(o.returned - cancelled_at) < 2500);  // hang guard: the server sleeps 5 s
     }
-    // Work started after Cancel() fails at once, without a request, until Resume().
+    // Work started after Cancel() fails without a request, until Resume().
     server.SetBehaviour(nullptr);
     const int calls = server.CompletionCalls();
-    const auto start = Clock::now();
     CHECK(model.Complete(SimpleRequest())[0].error == "cancelled");
     CHECK(model.ListModels().error == "cancelled");
-    CHECK(MillisecondsSince(start) < 50);
     CHECK(server.CompletionCalls() == calls);
     model.Resume();
     CHECK(model.Complete(SimpleRequest())[0].error.empty());
 }
 
-TEST_CASE("concurrency: Cancel() ends a retry's backoff and a rate-limit wait within 100 ms") {
+TEST_CASE("concurrency: Cancel() ends a retry's backoff and a rate-limit wait") {
     FakeOpenAiServer server;
     SUBCASE("sleeping before a retry") {
         server.SetBehaviour([](int, const httplib::Request&, httplib::Response& r) {
@@ -144,7 +155,7 @@ TEST_CASE("concurrency: Cancel() ends a retry's backoff and a rate-limit wait wi
         model.Cancel();
         t.join();
         CHECK(outcome.completions[0].error == "cancelled");
-        CHECK(Ms(outcome.returned - cancelled_at) < 100);
+        CHECK(Ms(outcome.returned - cancelled_at) < 5000);  // hang guard: the backoff is 10 s
     }
     SUBCASE("waiting for a rate token") {
         OpenAiConfig config = FastConfig(server.BaseUrl());
@@ -158,7 +169,7 @@ TEST_CASE("concurrency: Cancel() ends a retry's backoff and a rate-limit wait wi
         model.Cancel();
         t.join();
         CHECK(outcome.completions[0].error == "cancelled");
-        CHECK(Ms(outcome.returned - cancelled_at) < 100);
+        CHECK(Ms(outcome.returned - cancelled_at) < 5000);  // hang guard: the next token is 10 s away
         CHECK(server.CompletionCalls() == 1);
     }
 }
@@ -181,7 +192,6 @@ TEST_CASE("concurrency: a Retry-After holds back the other threads too") {
     OpenAiConfig config = FastConfig(server.BaseUrl());
     config.concurrency = 2;
     OpenAiModel model(config);
-    const auto start = Clock::now();
     Outcome first;
     std::thread t([&] { first = RunThreads(model, 1, 1)[0]; });
     for (int i = 0; i < 2000 && server.CompletionCalls() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -192,6 +202,7 @@ TEST_CASE("concurrency: a Retry-After holds back the other threads too") {
     CHECK(second[0].error.empty());
     std::lock_guard lock(mutex);
     REQUIRE(arrivals.size() == 3);
-    CHECK(Ms(arrivals[1] - start) >= 950);
-    CHECK(Ms(arrivals[2] - start) >= 950);
+    // Lower bounds only: both later requests waited out the Retry-After of the first.
+    CHECK(Ms(arrivals[1] - arrivals[0]) >= 950);
+    CHECK(Ms(arrivals[2] - arrivals[0]) >= 950);
 }

@@ -74,22 +74,25 @@ TEST_CASE("faults: 503 every time: gives up after max_retries with the server's 
     CHECK(c.error.find("failed (HTTP 503) (4 attempts): overloaded") != std::string::npos);
 }
 
+// Waits the protocol demands are checked as lower bounds on when the server saw the
+// requests (a busy machine only makes them longer); how long anything takes is a
+// benchmark's business (tests/bench/bench_http.cpp).
 TEST_CASE("faults: 429 with Retry-After is honoured, then succeeds") {
     FakeOpenAiServer server;
-    server.SetBehaviour([](int call, const httplib::Request&, httplib::Response& r) {
+    std::vector<Clock::time_point> arrivals;  // the server handles one request at a time here
+    server.SetBehaviour([&](int call, const httplib::Request&, httplib::Response& r) {
+        arrivals.push_back(Clock::now());
         if (call == 0) {
             Answer(r, 429, R"({"error": {"message": "slow down"}})");
             r.set_header("Retry-After", "1");
         }
     });
     OpenAiModel model(FastConfig(server.BaseUrl()));
-    const auto start = Clock::now();
     const Completion c = CompleteOne(model);
-    const double ms = MillisecondsSince(start);
     CHECK(c.error.empty());
     CHECK(server.CompletionCalls() == 2);
-    CHECK(ms >= 990);
-    CHECK(ms < 3000);
+    REQUIRE(arrivals.size() == 2);
+    CHECK(std::chrono::duration<double>(arrivals[1] - arrivals[0]).count() >= 0.99);  // the second after Retry-After: 1
 }
 
 TEST_CASE("faults: 429 every time: a rate-limit error after the retries") {
@@ -114,10 +117,8 @@ TEST_CASE("faults: a Retry-After past the total timeout ends at once") {
     OpenAiConfig config = FastConfig(server.BaseUrl());
     config.total_timeout_s = 2;
     OpenAiModel model(config);
-    const auto start = Clock::now();
     const Completion c = CompleteOne(model);
-    CHECK(MillisecondsSince(start) < 1000);
-    CHECK(server.CompletionCalls() == 1);
+    CHECK(server.CompletionCalls() == 1);  // no second attempt: it did not wait
     CHECK(c.error.find("rate limited") == 0);
     CHECK(c.error.find("asked to wait 120 s, past the total timeout") != std::string::npos);
 }
@@ -326,7 +327,7 @@ TEST_CASE("faults: latency within the timeout is waited for, beyond it is an err
     OpenAiModel patient(config);
     const Completion c = CompleteOne(patient);
     CHECK(c.error.empty());
-    CHECK(c.latency_ms >= 150);
+    CHECK(c.latency_ms >= delay_ms);  // the answer came after the server's sleep
 }
 
 TEST_CASE("faults: the total timeout bounds all attempts") {
@@ -339,9 +340,9 @@ TEST_CASE("faults: the total timeout bounds all attempts") {
     config.max_retries = 100;
     config.total_timeout_s = 0.5;
     OpenAiModel model(config);
-    const auto start = Clock::now();
     const Completion c = CompleteOne(model);
-    CHECK(MillisecondsSince(start) < 900);
+    // 100 ms an attempt in 0.5 s: a handful of attempts, not the 101 allowed.
+    CHECK(server.CompletionCalls() <= 6);
     CAPTURE(c.error);
     // The last failure the server gave, not the attempt the deadline cut short.
     if (server.CompletionCalls() > 1) CHECK(c.error.find("failed (HTTP 503)") != std::string::npos);

@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include <algorithm>
+
+#include "app/llm/openai_model.h"
 #include "app/llm/openai_protocol.h"
 
 using namespace gpm;
@@ -29,7 +32,7 @@ TEST_CASE("protocol: seeds fit every server's range") {
     CHECK(WireSeed(42) == 42);
     CHECK(WireSeed(0x7FFFFFFF) == 0x7FFFFFFF);
     CHECK(WireSeed(0xFFFFFFFFFFFFFFFFull) <= 0x7FFFFFFFull);
-    CHECK(WireSeed(0x123456789ABCDEFull) == WireSeed(0x123456789ABCDEFull));
+    CHECK(WireSeed(0x123456789ABCDEFull) == 200099616ull);  // pinned: stored runs name the seed a server got
     CHECK(WireSeed(0x100000000ull) != WireSeed(0x200000000ull));
 }
 
@@ -190,4 +193,32 @@ TEST_CASE("protocol: reproducible llama.cpp requests do not reuse the prompt cac
     CHECK(LlamaCppCachePrompt(request));
     request.seed = 5;
     CHECK_FALSE(LlamaCppCachePrompt(request));
+}
+
+TEST_CASE("retry backoff: doubles per attempt up to the cap, with equal jitter, the same for a seed") {
+    OpenAiConfig config;
+    config.backoff_initial_s = 0.5;
+    config.backoff_max_s = 30;
+    // Over many draws each attempt's waits fill [step/2, step): the step doubles from
+    // 0.5 s and stops at 30 s.
+    const double steps[] = {0.5, 1, 2, 4, 8, 16, 30, 30};
+    for (int attempt = 0; attempt < 8; ++attempt) {
+        CAPTURE(attempt);
+        Rng rng(static_cast<std::uint64_t>(attempt) + 1);
+        double low = 1e9, high = 0;
+        for (int i = 0; i < 2000; ++i) {
+            const double wait = RetryBackoffSeconds(config, attempt, rng);
+            low = std::min(low, wait);
+            high = std::max(high, wait);
+        }
+        CHECK(low >= steps[attempt] / 2);
+        CHECK(low < steps[attempt] * 0.51);
+        CHECK(high < steps[attempt]);
+        CHECK(high > steps[attempt] * 0.99);
+    }
+    // Pinned: the waits of the first three retries for jitter seed 7.
+    Rng rng(7);
+    CHECK(RetryBackoffSeconds(config, 0, rng) == doctest::Approx(0.4251441205449224).epsilon(1e-12));
+    CHECK(RetryBackoffSeconds(config, 1, rng) == doctest::Approx(0.63937561473689208).epsilon(1e-12));
+    CHECK(RetryBackoffSeconds(config, 2, rng) == doctest::Approx(1.8396274618764199).epsilon(1e-12));
 }

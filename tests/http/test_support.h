@@ -33,8 +33,4 @@ inline CompletionRequest SimpleRequest(const std::string& prompt = "1, 2, 3,") {
     return request;
 }
 
-inline double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace gpm::testing

@@ -7,6 +7,7 @@
 #include "app/store/experiment_store.h"
 #include "app/tokenizer_source.h"
 #include "store_test_support.h"
+#include "tests/skip.h"
 
 using namespace gpm;
 using gpm::test::Child;
@@ -293,10 +294,7 @@ TEST_CASE("eval arc and runs: bad values give one line on stderr and exit code 2
 }
 
 TEST_CASE("eval arc --context: prompts that leave too little room are reported as over context, not sent") {
-    if (!gpm::AnyEncodingAvailable()) {
-        MESSAGE("skipped: " << gpm::TokenizerInstallHint());
-        return;
-    }
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
     TempDir dir;
     const std::string store_path = dir / "store.sqlite";
     // The demo prompts take 174..254 p50k tokens (gpm stats arc): some fit 300 - 100, some do not.

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/tokenizer_source.h"
+#include "tests/skip.h"
 
 namespace {
 
@@ -17,9 +18,13 @@ struct Result {
     std::string output;  // stdout and stderr together
 };
 
+// Every command gets a store of its own in the build folder: a test run outside CTest
+// must never write to the user's default store.
 Result Run(const std::string& args) {
     Result r;
-    const std::string command = std::string(GPM_EXE) + " " + args + " 2>&1";
+    std::filesystem::create_directories(std::string(GPM_BINARY_DIR) + "/test-scratch");
+    const std::string store = std::string(GPM_BINARY_DIR) + "/test-scratch/cli-store.sqlite";
+    const std::string command = "GPM_STORE='" + store + "' " + std::string(GPM_EXE) + " " + args + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     REQUIRE(pipe);
     std::array<char, 4096> buffer{};
@@ -91,10 +96,7 @@ TEST_CASE("snapshot writes a PNG and eval arc prints the table and JSONL") {
 }
 
 TEST_CASE("tokenize and stats arc: tokens, counts, the budget, and bad values") {
-    if (!gpm::AnyEncodingAvailable()) {
-        MESSAGE("skipped: " << gpm::TokenizerInstallHint());
-        return;
-    }
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
     // The paper's example: BIG-bench's "8686" is two p50k tokens, " 8 6 8 6" one per cell.
     Result r = Run("tokenize --encoding p50k_base 8686");
     CHECK(r.code == 0);

@@ -1,6 +1,6 @@
 // render/: the offscreen (OSMesa) and window (GLFW) backends, capture, PNG files and
-// the font set. The window cases run only where a display is available (e.g. under
-// `xvfb-run -a`); elsewhere they say that they were skipped.
+// the font set. The window cases need a display (the `window` test runs them under
+// `xvfb-run -a`); elsewhere they are skipped (tests/skip.h).
 #include <doctest/doctest.h>
 #include <imgui.h>
 
@@ -13,6 +13,7 @@
 #include "render/fonts.h"
 #include "render/osmesa_backend.h"
 #include "render/png.h"
+#include "tests/skip.h"
 
 namespace render = gpm::render;
 
@@ -302,10 +303,8 @@ TEST_CASE("fonts: a rebuilt atlas is re-uploaded and draws") {
 }
 
 TEST_CASE("window backend (needs a display; run under xvfb-run -a)") {
-    if (!render::WindowSystemAvailable()) {
-        MESSAGE("skipped: no window system (no $DISPLAY, or GLFW cannot initialise)");
-        return;
-    }
+    if (!render::WindowSystemAvailable())
+        return gpm::test::Skip("a window system ($DISPLAY, or GLFW cannot initialise)", "run under xvfb-run -a");
     CHECK(render::WindowSystemAvailable());  // cached, and GLFW was left clean
     ImGuiScope imgui;
     std::string error;
@@ -335,8 +334,10 @@ TEST_CASE("window backend (needs a display; run under xvfb-run -a)") {
     CheckTestFrame(RenderTestFrame(*offscreen));
 }
 
-TEST_CASE("window backend: without a display it fails with GLFW's reason") {
-    if (render::WindowSystemAvailable()) return;
+// Runs in the `ui` test, which CMakeLists.txt starts with DISPLAY and WAYLAND_DISPLAY empty.
+TEST_CASE("no display: the window backend fails with GLFW's reason") {
+    if (render::WindowSystemAvailable())
+        return gpm::test::Skip("a machine without a display", "run with DISPLAY= WAYLAND_DISPLAY=, as CTest's ui test does");
     ImGuiScope imgui;
     std::string error;
     CHECK(render::CreateWindowBackend({320, 200}, "gpm", &error) == nullptr);

@@ -4,17 +4,21 @@
 
 #include "app/scene.h"
 #include "app/snapshot.h"
+#include <filesystem>
+
 #include "render/backend.h"
+#include "render/png.h"
 #include "tests/golden/image_compare.h"
 #include "tests/ui/ui_driver.h"
+#include "tests/skip.h"
 
 TEST_CASE("window smoke: a scene in the GLFW window matches its offscreen rendering") {
-    if (!gpm::render::WindowSystemAvailable()) {
-        MESSAGE("skipped: no display (the `window` test runs this under xvfb-run)");
-        return;
-    }
+    if (!gpm::render::WindowSystemAvailable())
+        return gpm::test::Skip("a display", "the `window` test runs this under xvfb-run -a");
     gpm::AppState state = gpm::LoadSceneFile(std::string(GPM_SOURCE_DIR) + "/assets/scenes/arc_prediction_diff.json");
-    const gpm::render::Image offscreen = gpm::RenderSceneOffscreen(state, gpm::testing::DemoDir());
+    // As many frames as the window draws below: a scrollbar sizes itself from the
+    // frame before, so the two must have settled alike.
+    const gpm::render::Image offscreen = gpm::RenderSceneOffscreen(state, gpm::testing::DemoDir(), 5);
 
     std::string error;
     auto host = gpm::UiHost::CreateWindow({state.window_width, state.window_height}, &error);
@@ -31,7 +35,13 @@ TEST_CASE("window smoke: a scene in the GLFW window matches its offscreen render
     REQUIRE(shown.width == offscreen.width);
     REQUIRE(shown.height == offscreen.height);
     const auto diff = gpm::testing::CompareImages(shown, offscreen);
-    MESSAGE("window vs offscreen: " << diff.pixels_over << " of " << diff.pixels << " pixels differ, max delta "
-                                    << diff.max_delta);
-    CHECK(gpm::testing::WithinGoldenTolerance(diff));
+    MESSAGE("window vs offscreen: " << gpm::testing::DescribeDiff(diff));
+    if (!gpm::testing::WithinGoldenTolerance(diff)) {
+        const std::string dir = std::string(GPM_BINARY_DIR) + "/golden-failures";
+        std::filesystem::create_directories(dir);
+        gpm::render::WritePng(dir + "/window_smoke.window.png", shown, &error);
+        gpm::render::WritePng(dir + "/window_smoke.offscreen.png", offscreen, &error);
+        gpm::render::WritePng(dir + "/window_smoke.diff.png", diff.diff, &error);
+        FAIL_CHECK("the window and offscreen frames differ; both and a diff are in " << dir);
+    }
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "app/keys.h"
@@ -12,6 +13,7 @@
 #include "app/tokenizer_source.h"
 #include "app/scene.h"
 #include "tests/ui/ui_driver.h"
+#include "tests/skip.h"
 
 using gpm::testing::FreshStore;
 using gpm::testing::UiDriver;
@@ -217,10 +219,7 @@ TEST_CASE("the API key appears in no scene, session, request log or text on scre
 }
 
 TEST_CASE("with the token view on, the navigator counts each task's prompt and filters those over budget") {
-    if (!gpm::AnyEncodingAvailable()) {
-        MESSAGE("skipped: " << gpm::TokenizerInstallHint());
-        return;
-    }
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
     gpm::AppState state;
     state.arc.tokens.show = true;
     state.arc.tokens.context = 300;  // the demo prompts take 174..254 p50k tokens
@@ -246,10 +245,7 @@ TEST_CASE("with the token view on, the navigator counts each task's prompt and f
 }
 
 TEST_CASE("merge marks: dense cells are marked on the grids, spaced ones are not") {
-    if (!gpm::AnyEncodingAvailable()) {
-        MESSAGE("skipped: " << gpm::TokenizerInstallHint());
-        return;
-    }
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
     gpm::AppState state;
     state.arc.tokens.show = true;
     state.arc.format = "dense";
@@ -302,19 +298,28 @@ TEST_CASE("alphabet editor: a preset, a random alphabet, and a file saved and lo
     CHECK(ui.wb->CurrentAlphabet().Tokens() == first);
 }
 
+TEST_CASE("alphabet editor: a file that is not an alphabet is refused and the digits stay") {
+    UiDriver ui;
+    const auto error = ui.wb->ApplyAlphabetSpec(std::string(GPM_SOURCE_DIR) + "/assets/demo/arc/corners.json");
+    CHECK(error.has_value());  // an ARC task, not an alphabet file: says so, keeps the digits
+    CHECK(ui.wb->State().arc.alphabet.empty());
+}
+
 TEST_CASE("alphabet editor: a token holding the listing separator is refused by the format") {
     UiDriver ui;
-    const auto error = ui.wb->ApplyAlphabetSpec(std::string(GPM_SOURCE_DIR) + "/tests/unit/data/../../../assets/demo/arc/corners.json");
-    CHECK(error.has_value());  // not an alphabet file: says so, keeps the digits
-    CHECK(ui.wb->State().arc.alphabet.empty());
+    REQUIRE(ui.wb->State().arc.format == "listing");
+    const auto file = std::filesystem::path(GPM_BINARY_DIR) / "test-scratch" / "comma_alphabet.txt";
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream(file) << "a\nb, c\nd\ne\nf\ng\nh\ni\nj\n";  // "b, c" holds the listing's ", "
+    const auto error = ui.wb->ApplyAlphabetSpec(file.string());
+    REQUIRE(error.has_value());
+    CHECK(error->find("b, c") != std::string::npos);
+    CHECK(ui.wb->State().arc.alphabet.empty());  // the digits stay
 }
 
 TEST_CASE("a tokenizer file in place of an encoding name counts the same") {
     const auto file = gpm::FindEncodingFile("p50k_base");
-    if (!file) {
-        MESSAGE("skipped: " << gpm::TokenizerInstallHint());
-        return;
-    }
+    if (!file) return gpm::test::Skip("the p50k_base encoding", gpm::TokenizerInstallHint());
     gpm::AppState state;
     state.arc.tokens.show = true;
     state.arc.tokens.encoding = std::filesystem::absolute(*file).string();

@@ -10,6 +10,7 @@
 #include "tasks/prompt/alphabet.h"
 #include "tasks/prompt/alphabet_file.h"
 #include "tasks/prompt/alphabet_presets.h"
+#include "tests/skip.h"
 #include "tasks/prompt/grid_format.h"
 #include "test_support.h"
 
@@ -94,7 +95,7 @@ TEST_CASE("random alphabets: seeded, without replacement, from the vocabulary") 
     CHECK(std::set<std::string>(a.Tokens().begin(), a.Tokens().end()).size() == 10);
     for (const auto& token : a.Tokens()) CHECK(std::find(kWords.begin(), kWords.end(), token) != kWords.end());
     // Pinned: the same seed and word list give this on every machine.
-    CHECK(RandomAlphabet(1, kWords, 4).Tokens() == RandomAlphabet(1, kWords, 4).Tokens());
+    CHECK(RandomAlphabet(1, kWords, 4).Tokens() == std::vector<std::string>{"date", "juniper", "kiwi", "nut"});
     CHECK(RandomAlphabet(0, kWords, 5).Tokens() ==
           std::vector<std::string>{"elder", "grape", "banana", "fig", "lemon"});
     // A smaller alphabet of the same seed is the start of the larger one.
@@ -129,14 +130,14 @@ TEST_CASE("the dictionary vocabulary: ASCII letters only, no apostrophes") {
         CHECK(a.Name() == "random:5");
         CHECK(a.Size() == 10);
         CHECK(a == RandomAlphabet(5, words, 10));
-        // Pinned for Debian 12's word list (74,585 words pass the filter).
-        if (words.size() == 74585) {
-            CHECK(RandomAlphabet(0, words, 10).Tokens() ==
-                  std::vector<std::string>{"Matilda", "muckraked", "angularities", "insouciant", "informant",
-                                           "Cypriot", "orthopedic", "AZT", "Eniwetok", "Huygens"});
-        }
+        // Pinned for Debian 12's wamerican (74,585 words pass the filter): another word
+        // list would change every random:SEED alphabet, and stored runs name them by seed.
+        REQUIRE_MESSAGE(words.size() == 74585, "not Debian 12's wamerican: random:SEED alphabets differ from the stored ones");
+        CHECK(RandomAlphabet(0, words, 10).Tokens() ==
+              std::vector<std::string>{"Matilda", "muckraked", "angularities", "insouciant", "informant",
+                                       "Cypriot", "orthopedic", "AZT", "Eniwetok", "Huygens"});
     } catch (const InputError& e) {
-        MESSAGE("dictionary test skipped: " << e.what());
+        gpm::test::Skip("the word list", std::string(e.what()) + "; scripts/setup installs wamerican");
     }
 }
 

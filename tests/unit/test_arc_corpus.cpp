@@ -2,7 +2,6 @@
 // $GPM_ARC_DIR or ../shared/data/arc beside the checkout, skipped when absent.
 #include <doctest/doctest.h>
 
-#include <chrono>
 #include <map>
 
 #include "tasks/model/builtin_models.h"
@@ -14,12 +13,7 @@ using namespace gpm;
 
 namespace {
 
-const ArcTaskSet* CorpusOrSkip() {
-    std::string why;
-    const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why);
-    if (!corpus) MESSAGE(why);
-    return corpus;
-}
+const ArcTaskSet* CorpusOrSkip() { return gpm::test::ArcCorpusOrSkip(); }
 
 }  // namespace
 
@@ -76,9 +70,7 @@ TEST_CASE("builtin:identity on the corpus solves exactly the tasks whose test ou
     const auto identity = CreateBuiltinModel("builtin:identity");
     std::map<std::string, ArcSummary> summaries;
     std::map<std::string, int> expected_solved;
-    const auto start = std::chrono::steady_clock::now();
     for (const auto& task : corpus->tasks) summaries[task.split].Add(RunArcTask(task, ArcPromptSettings(), *identity));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     for (const auto& task : corpus->tasks) {
         bool all_same = true;
@@ -95,9 +87,4 @@ TEST_CASE("builtin:identity on the corpus solves exactly the tasks whose test ou
         CHECK(summary.model_errors == 0);
         CHECK(summary.tasks_solved == expected_solved[split]);
     }
-    MESSAGE("prompt, answer, decode and score of " << corpus->tasks.size() << " tasks: " << seconds * 1000.0 << " ms");
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-    // The target is 0.2 s; the bound leaves room for a machine busy with other builds.
-    CHECK(seconds < 0.5);
-#endif
 }

@@ -1,6 +1,5 @@
 #include <doctest/doctest.h>
 
-#include <chrono>
 #include <fstream>
 
 #include "tasks/core/error.h"
@@ -130,16 +129,15 @@ TEST_CASE("a 50 MB file is refused before it is read") {
         out << "{\"train\": [";
         for (int i = 0; i < 50; ++i) out << chunk;
     }
-    const auto start = std::chrono::steady_clock::now();
     std::string message;
     try {
         LoadArcTaskFile(file);
     } catch (const InputError& e) {
         message = e.what();
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // The size in the message comes from the file system: the file was not parsed.
+    // How fast the refusal is: BM_RefuseHugeTaskFile.
     CHECK(message == file.string() + ": 50.0 MB, larger than the 4 MB limit for a task file");
-    CHECK(seconds < 0.05);
 }
 
 TEST_CASE("ParseArcSplit knows the three names") {

@@ -395,12 +395,8 @@ TEST_CASE("builtin:induction on the demo tasks") {
 // ---- the corpus ---------------------------------------------------------------------
 
 TEST_CASE("builtin:induction on the ARC corpus") {
-    std::string why;
-    const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why);
-    if (!corpus) {
-        MESSAGE(why);
-        return;
-    }
+    const ArcTaskSet* corpus = gpm::test::ArcCorpusOrSkip();
+    if (!corpus) return;
     InductionModel model;
     std::map<std::string, ArcSummary> summaries;
     std::map<std::string, int> by_fallback;

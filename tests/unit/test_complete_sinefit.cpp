@@ -128,10 +128,7 @@ TEST_CASE("builtin:sinefit says what it lacks instead of guessing") {
 
 TEST_CASE("builtin:sinefit beats builtin:ngram extrapolating a·x·sin(bx)") {
     auto ngram = CreateBuiltinModel("builtin:ngram");
-    if (!ngram) {
-        MESSAGE("builtin:ngram is not registered yet: comparison skipped");
-        return;
-    }
+    REQUIRE(ngram);
     auto sinefit = CreateBuiltinModel("builtin:sinefit");
     SinusoidParams p;
     p.family = SinusoidFamily::XSin;

@@ -8,6 +8,7 @@
 #include "tasks/core/rng.h"
 #include "tasks/model/builtin_identity.h"
 #include "tasks/prompt/alphabet_presets.h"
+#include "tests/skip.h"
 #include "tasks/prompt/sequence_format.h"
 #include "tasks/transform/pcfg_eval.h"
 
@@ -159,7 +160,7 @@ TEST_CASE("encode and decode round trip under every preset and 100 random alphab
         const auto& dictionary = DefaultVocabulary();
         for (std::uint64_t seed = 0; seed < 100; ++seed) alphabets.push_back(RandomAlphabet(seed, dictionary, 10));
     } catch (const InputError& e) {
-        MESSAGE("dictionary alphabets skipped: " << e.what());
+        gpm::test::Skip("the word list", std::string(e.what()) + "; scripts/setup installs wamerican");
     }
     Rng rng(11);
     int checked = 0;

@@ -15,18 +15,6 @@ namespace {
 
 using Seq = std::vector<int>;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 std::vector<PcfgExample> ExamplesOf(const std::string& program_text, const std::vector<Seq>& inputs) {
     const PcfgProgram program = ParsePcfgProgram(program_text);
     std::vector<PcfgExample> examples;
@@ -119,11 +107,13 @@ TEST_CASE("search stops at its budget") {
     CHECK(stopped.budget_exceeded);
     CHECK(stopped.expansions == 10);
 
+    // A time budget ends a search that cannot finish in it (k 32, w 31 takes far
+    // longer than 5 ms); how long past the budget it runs is BM_PcfgSearchOverrun's.
     PcfgSearchLimits time;
     time.time_budget_ms = 5;
     const PcfgSearchResult timed = SearchPcfgProgram(GeneratePcfgTask(32, 31, 1).examples, 32, time);
-    if (!timed.found) CHECK(timed.budget_exceeded);
-    CHECK(timed.elapsed_ms < 5 + 500);  // generous: the machine may be busy
+    CHECK_FALSE(timed.found);
+    CHECK(timed.budget_exceeded);
 }
 
 TEST_CASE("builtin:pcfg-search answers through encode_answer, or says no_program") {
@@ -173,25 +163,27 @@ TEST_CASE("builtin:pcfg-search answers through encode_answer, or says no_program
     CHECK(PcfgSearchModel().Limits().time_budget_ms == PcfgSearchModel::kDefaultBudgetMs);
 }
 
-TEST_CASE("pcfg-search solves every task with w <= 3 and k <= 8 within its budget") {
-    // Under the sanitizers the search runs ~20x slower: the same tasks, more time.
+TEST_CASE("pcfg-search solves every task with w <= 3 and k <= 8 within the sweep's step budget") {
+    // Steps, not milliseconds: the same verdict on a busy machine and under the
+    // sanitizers. How long the slowest task takes is BM_PcfgSearchEasyCells's.
     const int tasks_per_cell = 100;
     PcfgSearchLimits limits;
-    limits.time_budget_ms = kSanitized ? 2000.0 : PcfgSearchModel::kDefaultBudgetMs;
+    limits.time_budget_ms = 0;
+    limits.max_expansions = PcfgSearchModel::kSweepSteps;
     PcfgSweepOptions sweep;
     sweep.ks = {1, 2, 4, 8};
     sweep.ws = {0, 1, 3};
     int tasks = 0;
     int found = 0;
     int correct = 0;
-    double slowest_ms = 0;
+    std::int64_t most_steps = 0;
     std::string wrong;
     for (const auto& cell : PcfgSweepCells(sweep)) {
         for (int seed = 0; seed < tasks_per_cell; ++seed) {
             const PcfgTask task = GeneratePcfgTask(cell.k, cell.w, static_cast<std::uint64_t>(seed));
             const PcfgSearchResult result = SearchPcfgProgram(task.examples, task.k, limits);
             ++tasks;
-            slowest_ms = std::max(slowest_ms, result.elapsed_ms);
+            most_steps = std::max(most_steps, result.expansions);
             if (!result.found) {
                 FAIL_CHECK("no program for " << task.Id() << ": " << PcfgToPrefix(task.program));
                 continue;
@@ -212,6 +204,6 @@ TEST_CASE("pcfg-search solves every task with w <= 3 and k <= 8 within its budge
     CHECK(found == tasks);
     CHECK(correct * 100 >= 99 * tasks);
     MESSAGE("pcfg-search, w <= 3 and k <= 8: " << found << "/" << tasks << " consistent, " << correct << "/" << tasks
-                                               << " correct on the query, slowest " << slowest_ms << " ms"
+                                               << " correct on the query, at most " << most_steps << " steps"
                                                << std::string(wrong.empty() ? "" : "; wrong:") << wrong);
 }

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <set>
+#include <vector>
 
 #include "tasks/core/rng.h"
 
@@ -36,6 +37,8 @@ TEST_CASE("Rng: Shuffle permutes and Derive gives independent streams") {
     std::vector<int> v{1, 2, 3, 4, 5, 6, 7, 8};
     rng.Shuffle(v);
     CHECK(std::multiset<int>(v.begin(), v.end()) == std::multiset<int>{1, 2, 3, 4, 5, 6, 7, 8});
-    CHECK(gpm::Rng::Derive(5, 0).Next() == gpm::Rng::Derive(5, 0).Next());
-    CHECK(gpm::Rng::Derive(5, 0).Next() != gpm::Rng::Derive(5, 1).Next());
+    // Pinned: a change of Shuffle or Derive changes every stored experiment's seeds.
+    CHECK(v == std::vector<int>{8, 1, 2, 5, 4, 3, 7, 6});
+    CHECK(gpm::Rng::Derive(5, 0).Next() == 4840409016018813228ull);
+    CHECK(gpm::Rng::Derive(5, 1).Next() == 6814913806103895440ull);
 }

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "tasks/transform/arc_task.h"
+#include "tests/skip.h"
 
 namespace gpm::test {
 
@@ -27,21 +28,22 @@ inline std::optional<std::filesystem::path> FindArcCorpus(std::string* why) {
     }
     std::error_code ec;
     if (!std::filesystem::is_directory(dir / "training", ec) || !std::filesystem::is_directory(dir / "evaluation", ec)) {
-        *why = "ARC corpus not found at " + dir.string() + " (set GPM_ARC_DIR): test skipped";
+        *why = "not found at " + dir.string() + "; set GPM_ARC_DIR to a folder holding training/ and evaluation/";
         return std::nullopt;
     }
     return dir;
 }
 
-// Loaded once for all tests that need it.
-inline const ArcTaskSet* ArcCorpus(std::string* why) {
+// Loaded once for all tests that need it; nullptr, with the skip recorded
+// (tests/skip.h), when the corpus is not there.
+inline const ArcTaskSet* ArcCorpusOrSkip() {
     static std::string reason;
     static const std::optional<ArcTaskSet> corpus = [] () -> std::optional<ArcTaskSet> {
         const auto dir = FindArcCorpus(&reason);
         if (!dir) return std::nullopt;
         return LoadArcTasks(*dir, ArcSplit::All);
     }();
-    *why = reason;
+    if (!corpus) Skip("the ARC corpus", reason);
     return corpus ? &*corpus : nullptr;
 }
 

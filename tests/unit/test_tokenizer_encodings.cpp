@@ -7,7 +7,7 @@
 //
 // Encodings are found in $GPM_TOKENIZER_DIR (NAME.json or NAME.tiktoken) or in the
 // npm cache scripts/setup fills (${XDG_CACHE_HOME:-~/.cache}/gpm/npm); tests that need
-// one are skipped with a message when it is absent. node's answers are cached in
+// one are skipped when it is absent (tests/skip.h: under CI=true, a failure). node's answers are cached in
 // ${XDG_CACHE_HOME:-~/.cache}/gpm/reference, keyed by a hash of everything they depend on. The unit tests link the domain
 // library only, so this finder is the test's own (the app's is app/tokenizer_source).
 #include <doctest/doctest.h>
@@ -82,7 +82,7 @@ const Tokenizer* Encoding(const std::string& name) {
 
 const Tokenizer* EncodingOrSkip(const std::string& name) {
     const Tokenizer* t = Encoding(name);
-    if (!t) MESSAGE(name << " not found (run scripts/setup or set GPM_TOKENIZER_DIR): skipped");
+    if (!t) gpm::test::Skip("the " + name + " encoding", "run scripts/setup, or set GPM_TOKENIZER_DIR");
     return t;
 }
 
@@ -135,7 +135,7 @@ std::optional<std::vector<std::vector<TokenId>>> ReadIds(const fs::path& file, s
 std::optional<std::vector<std::vector<TokenId>>> Reference(const std::string& encoding,
                                                            const std::vector<std::string>& texts, std::string* why) {
     if (!fs::is_regular_file(PackageDir() / "package.json")) {
-        *why = "npm package tiktoken not found in " + PackageDir().string() + " (run scripts/setup): comparison skipped";
+        *why = "npm package tiktoken not found in " + PackageDir().string() + "; run scripts/setup";
         return std::nullopt;
     }
     const fs::path script = DataDir() / "tiktoken_reference.js";
@@ -152,7 +152,7 @@ std::optional<std::vector<std::vector<TokenId>>> Reference(const std::string& en
     int status = 0;
     Run("node --version >/dev/null 2>&1", &status);
     if (status != 0) {
-        *why = "node not found: the comparison with npm tiktoken is skipped";
+        *why = "node not found; run scripts/setup (it installs nodejs)";
         return std::nullopt;
     }
     gpm::test::TempDir dir;
@@ -161,15 +161,10 @@ std::optional<std::vector<std::vector<TokenId>>> Reference(const std::string& en
     const std::string output = Run("node " + Quote(script) + " " + Quote(PackageDir()) + " encode " + encoding + " " +
                                        Quote(in) + " " + Quote(out) + " 2>&1",
                                    &status);
-    if (status != 0) {
-        *why = "the reference failed: " + output;
-        return std::nullopt;
-    }
+    // node and the package are there: a reference that fails is a failure, not a skip.
+    if (status != 0) throw std::runtime_error("the reference failed: " + output);
     auto ids = ReadIds(out, texts.size());
-    if (!ids) {
-        *why = "the reference wrote fewer results than the " + std::to_string(texts.size()) + " texts";
-        return std::nullopt;
-    }
+    if (!ids) throw std::runtime_error("the reference wrote fewer results than the " + std::to_string(texts.size()) + " texts");
     std::error_code ec;
     fs::create_directories(cached.parent_path(), ec);
     fs::copy_file(out, cached, fs::copy_options::overwrite_existing, ec);  // a cache: failing to write it is harmless
@@ -234,20 +229,14 @@ TEST_CASE("every ARC prompt (first test input, every format) and the Unicode cor
     const ArcTaskSet demo = LoadArcTasks(gpm::test::DemoArcDir());
     for (const auto& p : ArcPrompts(demo)) texts.push_back(p);
     std::string why;
-    if (const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why)) {
+    if (const ArcTaskSet* corpus = gpm::test::ArcCorpusOrSkip())
         for (auto& p : ArcPrompts(*corpus)) texts.push_back(std::move(p));
-    } else {
-        MESSAGE(why);
-    }
     for (const auto& name : kEncodings) {
         CAPTURE(name);
         const Tokenizer* t = EncodingOrSkip(name);
         if (!t) continue;
         const auto reference = Reference(name, texts, &why);
-        if (!reference) {
-            MESSAGE(why);
-            return;
-        }
+        if (!reference) return gpm::test::Skip("the reference tokenizer (npm tiktoken run by node)", why);
         int mismatches = 0;
         size_t tokens = 0, bytes = 0;
         for (size_t i = 0; i < texts.size(); ++i) {
@@ -317,10 +306,7 @@ TEST_CASE("ARC prompts under every alphabet, PCFG, sinusoid and loop prompts enc
         if (!t) continue;
         std::string why;
         const auto reference = Reference(name, texts, &why);
-        if (!reference) {
-            MESSAGE(why);
-            return;
-        }
+        if (!reference) return gpm::test::Skip("the reference tokenizer (npm tiktoken run by node)", why);
         int mismatches = 0;
         for (size_t i = 0; i < texts.size(); ++i) {
             const auto ids = t->Encode(texts[i]);
@@ -447,8 +433,7 @@ TEST_CASE("a Hugging Face tokenizer.json made from r50k_base encodes exactly as 
     std::vector<std::string> texts = UnicodeCorpus();
     const ArcTaskSet demo = LoadArcTasks(gpm::test::DemoArcDir());
     for (const auto& p : ArcPrompts(demo)) texts.push_back(p);
-    std::string why;
-    if (const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why)) {
+    if (const ArcTaskSet* corpus = gpm::test::ArcCorpusOrSkip()) {
         const auto prompts = ArcPrompts(*corpus);
         for (size_t i = 0; i < prompts.size(); i += 7) texts.push_back(prompts[i]);  // a sample: the heap path is slower
     }
@@ -509,12 +494,8 @@ TEST_CASE("ARC context budget under p50k_base, listing format: the paper-era ref
     // tasks fit text-davinci-003's 4,097 tokens with 1,000 left for the answer.
     const Tokenizer* t = EncodingOrSkip("p50k_base");
     if (!t) return;
-    std::string why;
-    const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why);
-    if (!corpus) {
-        MESSAGE(why);
-        return;
-    }
+    const ArcTaskSet* corpus = gpm::test::ArcCorpusOrSkip();
+    if (!corpus) return;
     std::vector<size_t> counts;
     for (const auto& task : corpus->tasks) counts.push_back(t->Count(BuildArcPrompt(task, 0, ArcPromptSettings())));
     const TokenCountSummary s = SummarizeTokenCounts(counts, 4097, 1000);

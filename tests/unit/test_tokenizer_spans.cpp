@@ -54,12 +54,8 @@ TEST_CASE("prompt with spans: the same text as EncodeTransformPrompt, every cell
 }
 
 TEST_CASE("prompt with spans on the whole ARC corpus") {
-    std::string why;
-    const ArcTaskSet* corpus = gpm::test::ArcCorpus(&why);
-    if (!corpus) {
-        MESSAGE(why);
-        return;
-    }
+    const ArcTaskSet* corpus = gpm::test::ArcCorpusOrSkip();
+    if (!corpus) return;
     MESSAGE("prompts compared: " << CheckSpansOn(*corpus));
 }
 
