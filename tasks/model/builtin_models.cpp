@@ -3,7 +3,9 @@
 #include <array>
 
 #include "tasks/model/builtin_identity.h"
+#include "tasks/model/builtin_improve_random.h"
 #include "tasks/model/builtin_induction.h"
+#include "tasks/model/builtin_nearest.h"
 #include "tasks/model/builtin_ngram.h"
 #include "tasks/model/builtin_pcfg_search.h"
 #include "tasks/model/builtin_random.h"
@@ -26,6 +28,8 @@ constexpr std::array kBuiltins = {
     BuiltinEntry{InductionModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<InductionModel>(); }},
     BuiltinEntry{PcfgSearchModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<PcfgSearchModel>(); }},
     BuiltinEntry{SineFitModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<SineFitModel>(); }},
+    BuiltinEntry{NearestModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<NearestModel>(); }},
+    BuiltinEntry{ImproveRandomModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<ImproveRandomModel>(); }},
 };
 
 }  // namespace

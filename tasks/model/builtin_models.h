@@ -8,6 +8,9 @@
 //   builtin:induction  a grid rule aligned with every example (symmetries, scaling,
 //                      tiling, per-cell sources, recolouring), else ngram's answer
 //                      with finish_reason "fallback"
+//   builtin:nearest    sequence improvement: copies the best trajectory's action at
+//                      the state nearest the current one (builtin_nearest.h)
+//   builtin:improve-random  sequence improvement: a random valid action
 //
 // To add one: write a Model subclass in its own builtin_<name>.h/.cpp (builtin_common.h
 // holds what they share) and add a line to the table in builtin_models.cpp.
