@@ -17,7 +17,8 @@
 //              scale of the start-to-goal distance d0:
 //                  round(100 - 30 * sqrt(d / d0)), clamped to 0..100
 //              The full trajectory scores 100 and one that never moves 70; cuts at
-//              20/40/60/80% score 73/77/81/87, inside the paper's "roughly 70-90".
+//              20/40/60/80% score about 73/77/81/87 (the first goal: 73/77/80/86,
+//              the cut points being rounded), inside the paper's "roughly 70-90".
 //              (A linear scale cannot put all four there: their remaining distances
 //              differ by a factor of 4, their shortfalls in the paper by at most 3.)
 #include <array>
