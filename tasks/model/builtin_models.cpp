@@ -9,6 +9,9 @@
 #include "tasks/model/builtin_random.h"
 #include "tasks/model/builtin_sinefit.h"
 
+// Clicker training (tasks/improve).
+#include "tasks/improve/clicker_nearest_model.h"
+
 namespace gpm {
 
 namespace {
@@ -26,6 +29,9 @@ constexpr std::array kBuiltins = {
     BuiltinEntry{InductionModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<InductionModel>(); }},
     BuiltinEntry{PcfgSearchModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<PcfgSearchModel>(); }},
     BuiltinEntry{SineFitModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<SineFitModel>(); }},
+    // Clicker training.
+    BuiltinEntry{ClickerNearestModel::kName,
+                 []() -> std::unique_ptr<Model> { return std::make_unique<ClickerNearestModel>(); }},
 };
 
 }  // namespace
