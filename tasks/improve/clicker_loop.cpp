@@ -1,6 +1,7 @@
 #include "tasks/improve/clicker_loop.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "tasks/core/error.h"
 #include "tasks/core/rng.h"
@@ -8,6 +9,13 @@
 namespace gpm {
 
 namespace {
+
+// "0.25", "600", "1e+03": what a person typed, not std::to_string's "0.250000".
+std::string Num(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
 
 // Distinct streams of the loop's seed, so exploring, falling back and seeding
 // requests never share numbers.
@@ -19,8 +27,8 @@ std::int64_t ToMicroseconds(double seconds) { return static_cast<std::int64_t>(s
 
 void RequireSeconds(double value, double lo, double hi, const char* field) {
     if (!std::isfinite(value) || value < lo || value > hi) {
-        throw InputError(std::string(field) + ": " + std::to_string(value) + " is outside " + std::to_string(lo) +
-                         ".." + std::to_string(hi) + " seconds");
+        throw InputError(std::string(field) + ": " + Num(value) + " is outside " + Num(lo) + ".." + Num(hi) +
+                         " seconds");
     }
 }
 
@@ -64,7 +72,7 @@ std::int64_t ClickerLoop::StepTimeUs(std::uint64_t step) const {
 
 double ClickerLoop::Advance(double seconds) {
     if (!std::isfinite(seconds) || seconds < 0.0) {
-        throw InputError("seconds: " + std::to_string(seconds) + " must be a finite number >= 0");
+        throw InputError("seconds: " + Num(seconds) + " must be a finite number >= 0");
     }
     std::int64_t budget = ToMicroseconds(seconds);
     while (true) {
@@ -189,8 +197,8 @@ ClickerLoop ClickerLoop::Rebuild(const ClickerLoopConfig& config, std::span<cons
         const std::string where = "tuples[" + std::to_string(i) + "]";
         const std::int64_t due = loop.StepTimeUs(i);
         if (!std::isfinite(tuple.time) || std::llabs(ToMicroseconds(tuple.time) - due) > 1000) {
-            throw InputError(where + ".time: " + std::to_string(tuple.time) + " s, expected " +
-                             std::to_string(static_cast<double>(due) / kMicro) + " s for step " + std::to_string(i) +
+            throw InputError(where + ".time: " + Num(tuple.time) + " s, expected " +
+                             Num(static_cast<double>(due) / kMicro) + " s for step " + std::to_string(i) +
                              " (another step or episode length?)");
         }
         const int episode = static_cast<int>(i / loop.m_steps_per_episode);

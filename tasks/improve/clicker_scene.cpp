@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "tasks/core/error.h"
@@ -11,6 +12,13 @@ namespace gpm {
 
 namespace {
 
+// "0.25", "600", "1e+03": what a person typed, not std::to_string's "0.250000".
+std::string Num(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 constexpr double kWorkspace = kObservationMax;
 // Substep length of the contact walk: small against the block so no move tunnels
 // through it.
@@ -18,15 +26,14 @@ constexpr double kSubstep = 1.0;
 
 void RequireRange(double value, double lo, double hi, const char* where, const char* field) {
     if (!std::isfinite(value) || value < lo || value > hi) {
-        throw InputError(std::string(where) + "." + field + ": " + std::to_string(value) + " is outside " +
-                         std::to_string(lo) + ".." + std::to_string(hi));
+        throw InputError(std::string(where) + "." + field + ": " + Num(value) + " is outside " + Num(lo) + ".." + Num(hi));
     }
 }
 
 void RequirePositive(double value, double hi, const char* where, const char* field) {
     if (!std::isfinite(value) || value <= 0.0 || value > hi) {
-        throw InputError(std::string(where) + "." + field + ": " + std::to_string(value) +
-                         " must be greater than 0 and at most " + std::to_string(hi));
+        throw InputError(std::string(where) + "." + field + ": " + Num(value) + " must be greater than 0 and at most " +
+                         Num(hi));
     }
 }
 
