@@ -1,5 +1,6 @@
 #include "tasks/improve/clicker_nearest_model.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "tasks/core/rng.h"
@@ -41,10 +42,11 @@ std::vector<Completion> ClickerNearestModel::Complete(const CompletionRequest& r
             }
         }
         ClickerAction action;
+        Rng rng = Rng::Derive(request.seed, static_cast<std::uint64_t>(sample));
         if (nearest) {
             action = nearest->action;
+            for (auto& value : action.move) value = std::clamp(value + rng.Between(-kJitter, kJitter), 0, kActionMax);
         } else {
-            Rng rng = Rng::Derive(request.seed, static_cast<std::uint64_t>(sample));
             for (auto& value : action.move) value = rng.Between(0, kActionMax);
         }
         completion.text = FormatClickerAction(action);

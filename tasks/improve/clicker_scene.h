@@ -39,10 +39,10 @@ struct ClickerVec3 {
 
 struct ClickerSceneConfig {
     double max_move = 30.0;                 // units moved by action 0 or 100 on an axis
-    ClickerVec3 effector_start{70, 150, 20};  // where each episode starts
+    ClickerVec3 effector_start{80, 150, 10};  // where each episode starts
     double block_start_x = 110.0, block_start_y = 150.0;
     double block_radius = 15.0;
-    double block_height = 30.0;
+    double block_height = 40.0;
     double target_x = 220.0, target_y = 150.0;
     double target_radius = 20.0;
     int observation_noise = 2;  // units, per axis of the block's observed position
