@@ -60,6 +60,7 @@ struct ClickerTrailPoint {
     int episode = 0;
     bool start = false;  // an episode's reset position; no move led here
     bool rewarded = false;
+    bool operator==(const ClickerTrailPoint&) const = default;
 };
 
 // What the caller runs on the model for the waiting step.
