@@ -120,7 +120,9 @@ public:
     const ClickerLoopConfig& Config() const { return m_config; }
     const ClickerScene& Scene() const { return m_scene; }
     double Now() const { return static_cast<double>(m_now_us) / 1e6; }
-    int Episode() const { return m_episode; }                // of the current (or next) step
+    // The episode of the most recent step (a rebuilt loop: its last tuple's, until
+    // the next step is taken).
+    int Episode() const { return m_episode; }
     std::uint64_t StepsTaken() const { return m_steps; }     // actions applied so far
     int StepsPerEpisode() const { return static_cast<int>(m_steps_per_episode); }
     bool Exploring() const { return m_episode < m_config.explore_episodes; }

@@ -7,6 +7,10 @@
 // the cube [0, 300]^3 and normalising a position is rounding it (and clamping it to
 // 0..300). The table top is z = 0; the block is a cylinder of radius block_radius and
 // height block_height standing on it, so its centre is at z = block_height / 2.
+// Default layout (ClickerSceneConfig): each episode starts with the end-effector at
+// (80, 150, 10), low and 15 units short of the block's edge, so even random moves
+// touch the block often; the block (radius 15, height 40) at (110, 150); the target
+// (radius 20) at (220, 150), 110 units along +x.
 //
 // Action scale: per axis, value a in 0..100 moves the end-effector by
 //   (a - 50) / 50 * max_move  units       (default max_move 30:
