@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "tasks/improve/clicker_nearest_model.h"
 #include "tasks/model/builtin_identity.h"
 #include "tasks/model/builtin_improve_random.h"
 #include "tasks/model/builtin_induction.h"
@@ -30,6 +31,8 @@ constexpr std::array kBuiltins = {
     BuiltinEntry{SineFitModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<SineFitModel>(); }},
     BuiltinEntry{NearestModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<NearestModel>(); }},
     BuiltinEntry{ImproveRandomModel::kName, []() -> std::unique_ptr<Model> { return std::make_unique<ImproveRandomModel>(); }},
+    BuiltinEntry{ClickerNearestModel::kName,
+                 []() -> std::unique_ptr<Model> { return std::make_unique<ClickerNearestModel>(); }},
 };
 
 }  // namespace
