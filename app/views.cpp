@@ -8,6 +8,12 @@
 
 namespace gpm {
 
+void View::Select(ViewHost&, const nlohmann::json& selection) {
+    JsonFields fields(selection, "selection: " + Name());
+    LoadState(fields);
+    fields.RejectUnknown();
+}
+
 std::vector<std::unique_ptr<View>> CreateViews() {
     std::vector<std::unique_ptr<View>> views;
     // One line per view, in the order the navigator lists them.

@@ -5,6 +5,8 @@
 #include <set>
 
 #include "app/atomic_file.h"
+#include "app/jobs/stored_sweep_job.h"
+#include "app/panels/panels.h"
 #include "app/scene.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_models.h"
@@ -37,6 +39,20 @@ std::vector<std::unique_ptr<View>> Workbench::LoadViews(const AppState& state) c
         fields.RejectUnknown();
     }
     return views;
+}
+
+void Workbench::OpenView(const std::string& name, const nlohmann::json& selection) {
+    for (const auto& view : m_views) {
+        if (view->Name() != name) continue;
+        try {
+            view->Select(*this, selection);
+            m_state.view = name;
+        } catch (const InputError& e) {
+            SetError(e.what());
+        }
+        return;
+    }
+    SetError("no view \"" + name + "\" (views: " + ViewNameList() + ")");
 }
 
 View* Workbench::ActiveView() const {
@@ -273,6 +289,8 @@ void Workbench::ResetOrder() {
 
 // ---- models and prediction ---------------------------------------------------------
 
+void Workbench::DrawModelPanel() { DrawModelSettings(*this); }
+
 std::vector<std::string> Workbench::ModelNames() const {
     std::vector<std::string> names = KnownModelNames();
     if (std::find(names.begin(), names.end(), m_state.model.name) == names.end()) names.push_back(m_state.model.name);
@@ -319,7 +337,7 @@ void Workbench::PredictSelected() {
     const ArcTask* task = SelectedTask();
     if (!task) return;
     std::string error;
-    auto model = CreateModel(&error);
+    std::shared_ptr<Model> model = CreateModel(&error);
     if (!model) {
         SetError(error);
         return;
@@ -329,33 +347,20 @@ void Workbench::PredictSelected() {
         SetError("cannot predict: every example is left out of the prompt");
         return;
     }
-    if (!model->IsBaseline()) {
-        // A server can take seconds: ask it on the worker so the window stays live.
-        if (m_job.Running()) {
-            SetError("a job is running: wait for it or cancel it (Esc)");
-            return;
-        }
-        std::shared_ptr<Model> shared(std::move(model));
-        const ArcTask task_copy = *task;
-        const ModelSettings model_settings = m_state.model;
-        m_job.Start("Asking " + shared->Name(), 1,
-                    [shared, task_copy, settings, model_settings](JobControl& control, const auto& emit) {
-                        emit(RunArcTask(task_copy, settings, *shared, SamplingParams(model_settings, settings)));
-                        control.done++;
+    Model* raw = model.get();
+    const ArcTask task_copy = *task;
+    const CompletionRequest params = SamplingParams(m_state.model, settings);
+    // A baseline answers in place, a server on the worker so the window stays live.
+    const std::string refused =
+        m_job.Start({.name = "Asking " + model->Name(), .total = 1, .model = model, .quick = true},
+                    [raw, task_copy, settings, params](Job<ArcTaskResult>::Context& job) {
+                        job.Emit(RunArcTask(task_copy, settings, *raw, params));
+                        job.AddProgress();
                     });
-        m_job_was_running = true;
-        return;
-    }
-    try {
-        ArcTaskResult result = RunArcTask(*task, settings, *model, SamplingParams(m_state.model, settings));
-        const bool solved = result.Solved();
-        const bool scored = result.Scored();
-        m_results[task->id] = std::move(result);
-        SetStatus(task->id + ": " + (scored ? (solved ? "solved" : "not solved") : "predicted (no answer to score against)") +
-                  " by " + model->Name());
-    } catch (const InputError& e) {
-        SetError(e.what());
-    }
+    if (!refused.empty()) return SetError(refused);
+    m_predicting = model->Name();
+    m_predicted_task = task->id;
+    PollJob();
 }
 
 const ArcTaskResult* Workbench::ResultFor(const std::string& task_id) const {
@@ -423,51 +428,36 @@ void Workbench::StartSweep(std::shared_ptr<ArcSweep> sweep) {
     m_run_id = sweep->run.id;
     ExperimentStore* store = m_store.get();  // outlives the job: ~Workbench stops it first
     const int concurrency = DefaultConcurrency(sweep->spec.model);
-    auto failure = std::make_shared<std::string>();
-    m_job_failure = failure;
     const std::string name = (sweep->run.status == kRunRunning && sweep->Total() > 0 ? "Run " : "Resuming run ") +
                              sweep->run.id;
-    m_job.Start(name, sweep->Total(), [sweep, chain, store, concurrency, failure](JobControl& job, const auto& emit) {
-        SweepControl control;
-        control.concurrency = concurrency;
-        control.cancel = &job.cancel;
-        control.on_progress = [&job](const SweepProgress& p) {
-            job.done = p.done;
-            job.total = p.total;
-        };
-        control.on_result = [&](const ResultRecord& record) {
-            ArcTaskResult result;
-            result.task_id = record.task_id;
-            result.split = record.split;
-            result.tests.push_back(ArcTestResultFromRecord(record));
-            emit(std::move(result));
-        };
-        try {
-            const ArcSweepOutcome outcome = RunArcSweep(*sweep, chain->Get(), *store, control);
-            // Items stored by an earlier attempt: shown too.
-            for (const ArcTaskResult& r : outcome.tasks) emit(r);
-        } catch (const std::exception& e) {
-            *failure = e.what();  // read by PollJob once the job has ended
-        }
-    });
-    m_job_was_running = true;  // a fast job may end before the next PollJob sees it run
+    m_job.Start({.name = name, .total = sweep->Total(), .model = ChainModel(chain)},
+                [sweep, chain, store, concurrency](Job<ArcTaskResult>::Context& job) {
+                    RunStoredSweep<ArcTaskResult>(
+                        job, concurrency,
+                        [&](const SweepControl& control) {
+                            const ArcSweepOutcome outcome = RunArcSweep(*sweep, chain->Get(), *store, control);
+                            // Items stored by an earlier attempt: shown too.
+                            for (const ArcTaskResult& r : outcome.tasks) job.Emit(r);
+                        },
+                        [](const ResultRecord& record) {
+                            ArcTaskResult result;
+                            result.task_id = record.task_id;
+                            result.split = record.split;
+                            result.tests.push_back(ArcTestResultFromRecord(record));
+                            return result;
+                        });
+                });
     SetStatus("run " + m_run_id + ": " + std::to_string(sweep->Total()) + " test inputs, stored in " + m_store->Path());
 }
 
-void Workbench::CancelJob() {
-    m_job.Cancel();
-    // Requests in flight end too; the items they leave are not stored (a resume redoes them).
-    if (m_sweep_chain && m_job.Running()) m_sweep_chain->Get().Cancel();
-}
+// Requests in flight end too; the items they leave are not stored (a resume redoes them).
+void Workbench::CancelJob() { m_job.Cancel(); }
 
-std::string Workbench::JobLabel() const {
-    return m_job.Name() + ": " + std::to_string(m_job.Done()) + " / " + std::to_string(m_job.Total());
-}
+std::string Workbench::JobLabel() const { return m_job.Label(); }
 
 void Workbench::PollJob() {
-    // Running() before Drain(): once it is false the worker has emitted everything.
-    const bool running = m_job.Running();
-    for (ArcTaskResult& r : m_job.Drain()) {
+    Job<ArcTaskResult>::Update update = m_job.Poll();
+    for (ArcTaskResult& r : update.results) {
         // A sweep reports test inputs one at a time: merge them by index.
         ArcTaskResult& held = m_results[r.task_id];
         if (held.task_id != r.task_id) held = ArcTaskResult{r.task_id, r.split, {}};
@@ -480,7 +470,17 @@ void Workbench::PollJob() {
         std::sort(held.tests.begin(), held.tests.end(),
                   [](const ArcTestResult& a, const ArcTestResult& b) { return a.test_index < b.test_index; });
     }
-    if (m_job_was_running && !running) {
+    if (update.finished && !m_predicting.empty()) {
+        if (!update.failure.empty()) {
+            SetError(update.failure);
+        } else if (const ArcTaskResult* r = ResultFor(m_predicted_task)) {
+            SetStatus(m_predicted_task + ": " +
+                      (r->Scored() ? (r->Solved() ? "solved" : "not solved") : "predicted (no answer to score against)") +
+                      " by " + m_predicting);
+        }
+        m_predicting.clear();
+    }
+    if (update.finished && m_sweep_chain) {
         int solved = 0, scored = 0;
         for (const auto& [id, r] : m_results) {
             scored += r.Scored();
@@ -492,11 +492,9 @@ void Workbench::PollJob() {
                       "; " + std::to_string(m_sweep_chain->Cache().Hits()) + " from the cache)";
         }
         SetStatus(status);
-        if (m_job_failure && !m_job_failure->empty()) SetError("the sweep stopped: " + *m_job_failure);
-        m_job_failure.reset();
+        if (!update.failure.empty()) SetError("the sweep stopped: " + update.failure);
         m_sweep_chain.reset();
     }
-    m_job_was_running = running;
 }
 
 // ---- merge marks ----------------------------------------------------------------------

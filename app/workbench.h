@@ -16,25 +16,21 @@
 
 #include "app/app_state.h"
 #include "app/arc_source.h"
-#include "app/jobs.h"
+#include "app/jobs/job.h"
 #include "app/model_factory.h"
 #include "app/request_log.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/task_budget.h"
 #include "app/view.h"
+#include "app/view_host.h"
 #include "tasks/model/model.h"
 #include "tasks/prompt/alphabet.h"
 #include "tasks/transform/arc_eval.h"
 
 namespace gpm {
 
-struct WorkbenchFonts {
-    ImFont* regular = nullptr;
-    ImFont* mono = nullptr;  // prompt and completion text
-};
-
-class Workbench {
+class Workbench : public ViewHost {
 public:
     // Throws InputError when the scene names a task that is not in `source` or an
     // order that does not fit it.
@@ -45,7 +41,7 @@ public:
     AppState& State() { return m_state; }
     const AppState& State() const { return m_state; }
     const ArcSource& Source() const { return m_source; }
-    const WorkbenchFonts& Fonts() const { return m_fonts; }
+    const WorkbenchFonts& Fonts() const override { return m_fonts; }
     // The atlas is rebuilt when new characters appear; its fonts change with it.
     void SetFonts(WorkbenchFonts fonts) { m_fonts = fonts; }
 
@@ -96,18 +92,22 @@ public:
 
     // ---- model and prediction
     // The selected model, wrapped so that its requests reach the request log.
-    std::unique_ptr<Model> CreateModel(std::string* error) const;
-    ModelSpec CurrentModelSpec() const;
+    std::unique_ptr<Model> CreateModel(std::string* error) const override;
+    ModelSpec CurrentModelSpec() const override;
+    const ModelSettings& PanelModel() const override { return m_state.model; }
+    void DrawModelPanel() override;
     RequestLog& Log() { return *m_log; }
-    std::shared_ptr<RequestLog> SharedLog() const { return m_log; }
-    std::vector<std::string> ModelNames() const;
+    std::shared_ptr<RequestLog> SharedLog() const override { return m_log; }
+    std::vector<std::string> ModelNames() const override;
     // Runs the model on every test input of the selected task.
     void PredictSelected();
     const ArcTaskResult* ResultFor(const std::string& task_id) const;
 
     // The experiment store, opened on first use ($GPM_STORE or the default path);
     // nullptr with the error shown when it cannot be opened.
-    ExperimentStore* Store();
+    ExperimentStore* Store() override;
+
+    void OpenView(const std::string& name, const nlohmann::json& selection) override;
 
     // ---- evaluate all (worker thread)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
@@ -160,10 +160,10 @@ public:
     void UpdateBudget();
 
     // ---- messages
-    void SetError(std::string message) { m_error = std::move(message); }
+    void SetError(std::string message) override { m_error = std::move(message); }
     const std::string& Error() const { return m_error; }
     void ClearError() { m_error.clear(); }
-    void SetStatus(std::string message) { m_status = std::move(message); }
+    void SetStatus(std::string message) override { m_status = std::move(message); }
     const std::string& Status() const { return m_status; }
 
     // Edit buffers of the alphabet editor: what the user typed, which may not be
@@ -204,15 +204,14 @@ private:
     std::map<std::string, ArcTaskResult> m_results;
     std::string m_prompt_key, m_prompt, m_prompt_error;
     std::string m_error, m_status;
-    JobRunner<ArcTaskResult> m_job;
+    Job<ArcTaskResult> m_job;
+    std::string m_predicting, m_predicted_task;  // the model and task of a Predict in progress
     TaskBudget m_budget;
     MergeMarks m_merge_marks;
     std::unique_ptr<ExperimentStore> m_store;
-    std::shared_ptr<SweepModelChain> m_sweep_chain;  // the running sweep's model
-    std::shared_ptr<std::string> m_job_failure;      // why the running sweep stopped, if it did
+    std::shared_ptr<SweepModelChain> m_sweep_chain;  // the running sweep's, for its cache figures
     std::string m_run_id;
     std::shared_ptr<RequestLog> m_log = std::make_shared<RequestLog>();
-    bool m_job_was_running = false;
 };
 
 }  // namespace gpm

@@ -8,24 +8,11 @@
 // again with ReopenArcSweep + RunArcSweep: stored items are skipped, so the final
 // results are those of an uninterrupted run.
 //
-// In the window (a worker thread through JobRunner<ResultRecord>); store, sweep and
-// chain must outlive the job (keep them in the job's owner):
-//
-//     store = std::make_unique<ExperimentStore>(ResolveStorePath(""));  // once, shared
-//     sweep = CreateArcSweep(*store, spec);         // or ReopenArcSweep(*store, "last"); throws InputError
-//     chain = SweepModelChain::Create(spec.model, *store, CachePolicy::Auto, &error);  // nullptr: show error
-//     runner.Start("ARC sweep", sweep.Total(), [&](JobControl& job, auto emit) {
-//         SweepControl control;
-//         control.concurrency = DefaultConcurrency(spec.model);
-//         control.cancel = &job.cancel;            // the Cancel button: runner.Cancel()
-//         control.on_progress = [&](const SweepProgress& p) { job.done = p.done; job.total = p.total; };
-//         control.on_result = [&](const ResultRecord& r) { emit(r); };  // ArcTestResultFromRecord to draw it
-//         try { outcome = RunArcSweep(sweep, chain->Get(), *store, control); }
-//         catch (const StoreError& e) { /* show e.what() */ }
-//     });
-//
-// "Stop now" (not waiting for requests in flight): runner.Cancel(), then
-// chain->Get().Cancel(); the requests that fail because of it are not stored.
+// In the window, a sweep is the body of a Job (app/jobs/job.h) through
+// RunStoredSweep (app/jobs/stored_sweep_job.h), which wires the job's cancel flag,
+// progress and results into SweepControl; the job is given ChainModel(chain), so
+// that Cancel also ends the requests in flight (those are not stored). Store, sweep
+// and chain must outlive the job: the job's owner keeps them.
 #include <atomic>
 #include <functional>
 #include <map>

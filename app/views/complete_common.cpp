@@ -12,7 +12,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/model_factory.h"
-#include "app/workbench.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
 #include "tasks/model/builtin_models.h"
@@ -128,13 +128,13 @@ bool IntField(const char* label, int& value, int lo, int hi) {
     return changed;
 }
 
-bool ModelPicker(Workbench& wb, const char* id, std::string& model) {
+bool ModelPicker(ViewHost& host, const char* id, std::string& model) {
     bool changed = false;
     ImGui::PushID(id);
     Label("model");
     if (ImGui::BeginCombo("##model", model.c_str())) {
         // The built-ins and the server model set up in the model panel.
-        std::vector<std::string> names = wb.ModelNames();
+        std::vector<std::string> names = host.ModelNames();
         if (std::find(names.begin(), names.end(), model) == names.end()) names.push_back(model);
         for (const std::string& name : names) {
             if (ImGui::Selectable(name.c_str(), name == model)) {
@@ -385,12 +385,12 @@ constexpr size_t kShownCompletion = 4000;
 
 }  // namespace
 
-void MonoText(Workbench& wb, const char* text, const char* end) {
-    if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
+void MonoText(ViewHost& host, const char* text, const char* end) {
+    if (host.Fonts().mono) ImGui::PushFont(host.Fonts().mono);
     ImGui::PushTextWrapPos(0);
     ImGui::TextUnformatted(text, end);
     ImGui::PopTextWrapPos();
-    if (wb.Fonts().mono) ImGui::PopFont();
+    if (host.Fonts().mono) ImGui::PopFont();
 }
 
 void WrappedText(const ImVec4& colour, const std::string& text) {
@@ -399,7 +399,7 @@ void WrappedText(const ImVec4& colour, const std::string& text) {
     ImGui::PopTextWrapPos();
 }
 
-void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt, const std::vector<TrialResult>& trials,
+void PromptPane(ViewHost& host, const std::string& id, const std::string& prompt, const std::vector<TrialResult>& trials,
                 const std::string& model, int& selected, int prompt_tokens) {
     const float width = ImGui::GetContentRegionAvail().x;
     const float height = ImGui::GetContentRegionAvail().y;
@@ -414,7 +414,7 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
                         prompt_tokens >= 0 ? prompt_tokens : ApproximateTokenCount(prompt));
     ImGui::BeginChild("##prompt_text", ImVec2(0, 0), true);
     const size_t shown = std::min(prompt.size(), kShownPrompt);
-    MonoText(wb, prompt.data(), prompt.data() + shown);
+    MonoText(host, prompt.data(), prompt.data() + shown);
     if (shown < prompt.size())
         ImGui::TextColored(kAmber, "... showing the first %zu of %zu characters; Copy takes the whole prompt", shown,
                            prompt.size());
@@ -449,7 +449,7 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
             const std::string& text = t.completion.text;
             const size_t n = std::min(text.size(), kShownCompletion);
             if (text.empty()) ImGui::TextDisabled("(empty)");
-            else MonoText(wb, text.data(), text.data() + n);
+            else MonoText(host, text.data(), text.data() + n);
             if (n < text.size()) ImGui::TextDisabled("... %zu more characters", text.size() - n);
         }
         ImGui::PushTextWrapPos(0);
@@ -468,49 +468,34 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
 
 // ---- [runner] ---------------------------------------------------------------------------
 
-std::unique_ptr<Model> MakeModel(Workbench& wb, const std::string& name, std::string* error) {
+std::unique_ptr<Model> MakeModel(ViewHost& host, const std::string& name, std::string* error) {
     // The server settings of the model panel (base URL, endpoint, key variable) with
     // this view's model name.
-    ModelSpec spec = wb.CurrentModelSpec();
+    ModelSpec spec = host.CurrentModelSpec();
     spec.name = name;
     return CreateModel(spec, error);
 }
 
-std::string TrialRunner::Start(Workbench& wb, const std::string& model_name, const SeriesTask& task,
+std::string TrialRunner::Start(ViewHost& host, const std::string& model_name, const SeriesTask& task,
                                const CompletionSettings& settings) {
-    if (m_job.Running()) return m_discarding ? "the previous run is still stopping: try again in a moment"
-                                             : "a run is in progress: cancel it first";
+    if (m_job.Running()) return "a run is in progress (or the previous one is still stopping): cancel it first";
     std::string error;
-    std::unique_ptr<Model> model = MakeModel(wb, model_name, &error);
+    std::shared_ptr<Model> model = MakeModel(host, model_name, &error);
     if (!model) return error;
-    m_ready.clear();
-    if (model->IsBaseline()) {
-        m_ready = RunTrials(task, *model, settings);
-        return "";
-    }
-    std::shared_ptr<Model> shared(std::move(model));
-    m_job.Start("Asking " + shared->Name(), settings.trials,
-                [shared, task, settings](JobControl& control, const std::function<void(TrialResult)>& emit) {
-                    for (int i = 0; i < settings.trials && !control.Cancelled(); ++i) {
-                        emit(RunTrial(task, *shared, settings, i));
-                        control.done++;
-                    }
-                });
-    return "";
+    Model* raw = model.get();
+    return m_job.Start({.name = "Asking " + model->Name(), .total = settings.trials, .model = model, .quick = true},
+                       [raw, task, settings](Job<TrialResult>::Context& job) {
+                           for (int i = 0; i < settings.trials && !job.Cancelled(); ++i) {
+                               job.Emit(RunTrial(task, *raw, settings, i));
+                               job.AddProgress();
+                           }
+                       });
 }
 
 bool TrialRunner::Poll(std::vector<TrialResult>& trials) {
-    std::vector<TrialResult> fresh = m_job.Drain();
-    if (m_discarding) {
-        m_discarding = m_job.Running();
-        return false;
-    }
-    if (!m_ready.empty()) {
-        fresh.insert(fresh.begin(), std::make_move_iterator(m_ready.begin()), std::make_move_iterator(m_ready.end()));
-        m_ready.clear();
-    }
-    if (fresh.empty()) return false;
-    for (TrialResult& t : fresh) trials.push_back(std::move(t));
+    Job<TrialResult>::Update update = m_job.Poll();
+    if (update.results.empty()) return false;
+    for (TrialResult& t : update.results) trials.push_back(std::move(t));
     return true;
 }
 

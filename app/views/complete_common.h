@@ -11,14 +11,14 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
-#include "app/jobs.h"
+#include "app/jobs/job.h"
 #include "tasks/complete/completion_run.h"
 #include "tasks/core/json_fields.h"
 #include "widgets/plot.h"
 
 namespace gpm {
 
-class Workbench;
+class ViewHost;
 
 namespace complete_ui {
 
@@ -50,7 +50,7 @@ std::string FieldsWhere(const JsonFields& fields);
 // ---- inspector sections ----------------------------------------------------------
 // A combo over the built-ins and the server model of the model panel; says when the
 // choice is a baseline. `id` keeps several pickers apart. True when it changed.
-bool ModelPicker(Workbench& wb, const char* id, std::string& model);
+bool ModelPicker(ViewHost& host, const char* id, std::string& model);
 // Trials, temperature, seed, DTW band. Returns true when something changed.
 bool TrialSettings(CompletionSettings& settings);
 // What the separator fields show while the user types ("\\n" for a newline), and
@@ -86,8 +86,8 @@ std::string SummaryLine(const TrialSummary& summary);
 
 // ---- text ---------------------------------------------------------------------------
 // Wrapped text in the monospace font: prompts and completions.
-void MonoText(Workbench& wb, const char* text, const char* end);
-inline void MonoText(Workbench& wb, const std::string& text) { MonoText(wb, text.data(), text.data() + text.size()); }
+void MonoText(ViewHost& host, const char* text, const char* end);
+inline void MonoText(ViewHost& host, const std::string& text) { MonoText(host, text.data(), text.data() + text.size()); }
 // Wrapped coloured text: errors and verdicts.
 void WrappedText(const ImVec4& colour, const std::string& text);
 
@@ -95,7 +95,7 @@ void WrappedText(const ImVec4& colour, const std::string& text);
 // The exact prompt (long prompts shown in part; Copy takes all of it) beside the raw
 // completion of every trial with what the decoder made of it.
 // `prompt_tokens` < 0: counted here (pass a cached count for long prompts).
-void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt, const std::vector<TrialResult>& trials,
+void PromptPane(ViewHost& host, const std::string& id, const std::string& prompt, const std::vector<TrialResult>& trials,
                 const std::string& model, int& selected, int prompt_tokens = -1);
 
 // ---- running trials -----------------------------------------------------------------
@@ -104,30 +104,24 @@ void PromptPane(Workbench& wb, const std::string& id, const std::string& prompt,
 class TrialRunner {
 public:
     // Starts (or runs) the trials. Returns "" or the reason it could not start.
-    std::string Start(Workbench& wb, const std::string& model, const SeriesTask& task, const CompletionSettings& settings);
+    std::string Start(ViewHost& host, const std::string& model, const SeriesTask& task, const CompletionSettings& settings);
     // Moves finished trials into `trials`; call every frame. True when new ones came.
     bool Poll(std::vector<TrialResult>& trials);
     bool Running() const { return m_job.Running(); }
     float Fraction() const { return m_job.Fraction(); }
     void Cancel() { m_job.Cancel(); }
     // Cancels and drops whatever the worker still delivers (the task changed).
-    void Discard() {
-        m_job.Cancel();
-        m_discarding = m_job.Running();
-        m_ready.clear();
-    }
+    void Discard() { m_job.Discard(); }
     int Done() const { return m_job.Done(); }
     int Total() const { return m_job.Total(); }
 
 private:
-    JobRunner<TrialResult> m_job;
-    bool m_discarding = false;
-    std::vector<TrialResult> m_ready;  // trials of an in-place run, handed over by Poll
+    Job<TrialResult> m_job;
 };
 
 // Creates a model by name through app/model_factory.h, with the server settings of
 // the workbench's model panel; nullptr with *error.
-std::unique_ptr<Model> MakeModel(Workbench& wb, const std::string& name, std::string* error);
+std::unique_ptr<Model> MakeModel(ViewHost& host, const std::string& name, std::string* error);
 
 // Text the completions may hold, for the font atlas (capped).
 std::string TrialText(const std::vector<TrialResult>& trials);

@@ -7,7 +7,7 @@
 
 #include <imgui.h>
 
-#include "app/workbench.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 
@@ -69,33 +69,33 @@ void LoopsView::RebuildPlotData() {
     if (!m_trials.empty()) from_last(MedianPrediction(m_trials, 2, m_task.truth.Steps()), m_mx, m_my);
 }
 
-void LoopsView::Run(Workbench& wb) {
+void LoopsView::Run(ViewHost& host) {
     Refresh();
     if (!m_error.empty()) {
-        wb.SetError(m_error);
+        host.SetError(m_error);
         return;
     }
     m_trials.clear();
     m_selected = -1;
     m_trials_model = m_model;
-    const std::string problem = m_runner.Start(wb, m_model, m_task, m_settings);
+    const std::string problem = m_runner.Start(host, m_model, m_task, m_settings);
     if (!problem.empty()) {
-        wb.SetError(problem);
+        host.SetError(problem);
         return;
     }
     Poll();
-    if (!m_runner.Running()) wb.SetStatus(m_task.label + ": " + SummaryLine(Summarise(m_trials)) + " (" + m_model + ")");
+    if (!m_runner.Running()) host.SetStatus(m_task.label + ": " + SummaryLine(Summarise(m_trials)) + " (" + m_model + ")");
 }
 
 void LoopsView::Poll() {
     if (m_runner.Poll(m_trials)) RebuildPlotData();
 }
 
-void LoopsView::OnSceneOpened(Workbench& wb) {
-    if (m_run_on_open) Run(wb);
+void LoopsView::OnSceneOpened(ViewHost& host) {
+    if (m_run_on_open) Run(host);
 }
 
-void LoopsView::DrawNavigator(Workbench&) {
+void LoopsView::DrawNavigator(ViewHost&) {
     ImGui::TextDisabled("LOOP STYLES");
     for (LoopStyle style : kLoopStyles) {
         const LoopParams preset = LoopStyleParams(style);
@@ -111,7 +111,7 @@ void LoopsView::DrawNavigator(Workbench&) {
     Refresh();
 }
 
-void LoopsView::DrawCanvas(Workbench& wb) {
+void LoopsView::DrawCanvas(ViewHost& host) {
     Refresh();
     Poll();
     if (!m_error.empty()) {
@@ -126,7 +126,7 @@ void LoopsView::DrawCanvas(Workbench& wb) {
                   m_params.rate_hz, m_series.context_steps, m_series.horizon_steps);
     HeaderLine(std::string(LoopStyleName(m_style)) + " loops", detail, 110.0f);
     bool cancel = false;
-    if (RunButton("loops/run", m_runner.Running(), &cancel)) Run(wb);
+    if (RunButton("loops/run", m_runner.Running(), &cancel)) Run(host);
     if (cancel) m_runner.Cancel();
     if (m_runner.Running()) {
         char label[64];
@@ -182,7 +182,7 @@ void LoopsView::DrawCanvas(Workbench& wb) {
     }
 }
 
-void LoopsView::DrawInspector(Workbench& wb) {
+void LoopsView::DrawInspector(ViewHost& host) {
     const ImGuiTreeNodeFlags open = ImGuiTreeNodeFlags_DefaultOpen;
     if (ImGui::CollapsingHeader("Loops", open)) {
         FieldLabel("style");
@@ -219,15 +219,15 @@ void LoopsView::DrawInspector(Workbench& wb) {
     }
     if (ImGui::CollapsingHeader("Prompt format", open)) FormatSettings(m_format_edit, m_settings, 2);
     if (ImGui::CollapsingHeader("Model and trials", open)) {
-        ModelPicker(wb, "loops", m_model);
+        ModelPicker(host, "loops", m_model);
         TrialSettings(m_settings);
     }
     Refresh();
 }
 
-void LoopsView::DrawPromptPane(Workbench& wb) {
+void LoopsView::DrawPromptPane(ViewHost& host) {
     Refresh();
-    PromptPane(wb, "loops", m_prompt, m_trials, m_trials_model, m_selected);
+    PromptPane(host, "loops", m_prompt, m_trials, m_trials_model, m_selected);
 }
 
 nlohmann::json LoopsView::SaveState() const {

@@ -7,7 +7,7 @@
 
 #include <imgui.h>
 
-#include "app/workbench.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
 #include "widgets/item_registry.h"
@@ -62,35 +62,35 @@ void SinusoidView::RebuildPlotData() {
     if (!m_trials.empty()) m_median_line = line_of(MedianPrediction(m_trials, 1, m_task.truth.Steps()));
 }
 
-void SinusoidView::Run(Workbench& wb) {
+void SinusoidView::Run(ViewHost& host) {
     Refresh();
     if (!m_error.empty()) {
-        wb.SetError(m_error);
+        host.SetError(m_error);
         return;
     }
     m_trials.clear();
     m_selected = -1;
     m_trials_model = m_model;
-    const std::string problem = m_runner.Start(wb, m_model, m_task, m_settings);
+    const std::string problem = m_runner.Start(host, m_model, m_task, m_settings);
     if (!problem.empty()) {
-        wb.SetError(problem);
+        host.SetError(problem);
         return;
     }
     Poll();
-    if (!m_runner.Running()) wb.SetStatus(m_task.label + ": " + SummaryLine(Summarise(m_trials)) + " (" + m_model + ")");
+    if (!m_runner.Running()) host.SetStatus(m_task.label + ": " + SummaryLine(Summarise(m_trials)) + " (" + m_model + ")");
 }
 
 void SinusoidView::Poll() {
     if (m_runner.Poll(m_trials)) RebuildPlotData();
 }
 
-void SinusoidView::OnSceneOpened(Workbench& wb) {
-    if (m_run_on_open) Run(wb);
+void SinusoidView::OnSceneOpened(ViewHost& host) {
+    if (m_run_on_open) Run(host);
 }
 
 // ---- navigator --------------------------------------------------------------------------
 
-void SinusoidView::DrawNavigator(Workbench&) {
+void SinusoidView::DrawNavigator(ViewHost&) {
     ImGui::TextDisabled("FUNCTION FAMILIES");
     for (SinusoidFamily f : kSinusoidFamilies) {
         if (ImGui::Selectable(SinusoidFamilyFormula(f), m_params.family == f)) m_params.family = f;
@@ -109,7 +109,7 @@ void SinusoidView::DrawNavigator(Workbench&) {
 
 // ---- canvas ---------------------------------------------------------------------------
 
-void SinusoidView::DrawCanvas(Workbench& wb) {
+void SinusoidView::DrawCanvas(ViewHost& host) {
     Refresh();
     Poll();
     if (!m_error.empty()) {
@@ -124,7 +124,7 @@ void SinusoidView::DrawCanvas(Workbench& wb) {
                   m_series.horizon_steps);
     HeaderLine(SinusoidFamilyFormula(m_params.family), detail, 110.0f);
     bool cancel = false;
-    if (RunButton("sinusoid/run", m_runner.Running(), &cancel)) Run(wb);
+    if (RunButton("sinusoid/run", m_runner.Running(), &cancel)) Run(host);
     if (cancel) m_runner.Cancel();
 
     if (m_runner.Running()) {
@@ -182,7 +182,7 @@ void SinusoidView::DrawCanvas(Workbench& wb) {
 
 // ---- inspector -------------------------------------------------------------------------
 
-void SinusoidView::DrawInspector(Workbench& wb) {
+void SinusoidView::DrawInspector(ViewHost& host) {
     const ImGuiTreeNodeFlags open = ImGuiTreeNodeFlags_DefaultOpen;
     if (ImGui::CollapsingHeader("Function", open)) {
         FieldLabel("family");
@@ -217,7 +217,7 @@ void SinusoidView::DrawInspector(Workbench& wb) {
     }
     if (ImGui::CollapsingHeader("Prompt format", open)) FormatSettings(m_format_edit, m_settings, 1);
     if (ImGui::CollapsingHeader("Model and trials", open)) {
-        ModelPicker(wb, "sinusoid", m_model);
+        ModelPicker(host, "sinusoid", m_model);
         TrialSettings(m_settings);
     }
     Refresh();
@@ -225,9 +225,9 @@ void SinusoidView::DrawInspector(Workbench& wb) {
 
 // ---- prompt pane -------------------------------------------------------------------------
 
-void SinusoidView::DrawPromptPane(Workbench& wb) {
+void SinusoidView::DrawPromptPane(ViewHost& host) {
     Refresh();
-    PromptPane(wb, "sinusoid", m_prompt, m_trials, m_trials_model, m_selected, m_prompt_tokens);
+    PromptPane(host, "sinusoid", m_prompt, m_trials, m_trials_model, m_selected, m_prompt_tokens);
 }
 
 // ---- scene state -------------------------------------------------------------------------

@@ -18,19 +18,19 @@ public:
     std::string Name() const override { return "sinusoid"; }
     std::string Title() const override { return "Sinusoids"; }
 
-    void DrawNavigator(Workbench& wb) override;
-    void DrawCanvas(Workbench& wb) override;
-    void DrawInspector(Workbench& wb) override;
-    void DrawPromptPane(Workbench& wb) override;
+    void DrawNavigator(ViewHost& host) override;
+    void DrawCanvas(ViewHost& host) override;
+    void DrawInspector(ViewHost& host) override;
+    void DrawPromptPane(ViewHost& host) override;
 
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
-    void OnSceneOpened(Workbench& wb) override;
+    void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
-    void Predict(Workbench& wb) override { Run(wb); }
+    void Predict(ViewHost& host) override { Run(host); }
 
     // For tests and the CLI.
-    void Run(Workbench& wb);
+    void Run(ViewHost& host);
     const SinusoidParams& Params() const { return m_params; }
     const std::vector<TrialResult>& Trials() const { return m_trials; }
     const widgets::PlotState& Plot() const { return m_plot; }

@@ -13,7 +13,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/model_factory.h"
-#include "app/workbench.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 
@@ -77,22 +77,22 @@ SinusoidSweepView::SinusoidSweepView() : m_models(DefaultModels()) { m_periods_e
 
 SinusoidSweepView::~SinusoidSweepView() { m_job.Stop(); }
 
-void SinusoidSweepView::Start(Workbench& wb, bool in_place) {
+void SinusoidSweepView::Start(ViewHost& host, bool in_place) {
     if (m_job.Running()) {
-        wb.SetError("a sweep is running: cancel it first");
+        host.SetError("a sweep is running: cancel it first");
         return;
     }
     if (m_models.empty()) {
-        wb.SetError("sinusoid sweep: tick at least one model in the inspector");
+        host.SetError("sinusoid sweep: tick at least one model in the inspector");
         return;
     }
     // Models and tasks are made here, on the UI thread; the worker only asks them.
     std::vector<std::shared_ptr<Model>> models;
     for (const std::string& name : m_models) {
         std::string error;
-        std::unique_ptr<Model> m = MakeModel(wb, name, &error);
+        std::unique_ptr<Model> m = MakeModel(host, name, &error);
         if (!m) {
-            wb.SetError(error);
+            host.SetError(error);
             return;
         }
         models.emplace_back(std::move(m));
@@ -105,7 +105,7 @@ void SinusoidSweepView::Start(Workbench& wb, bool in_place) {
             tasks.push_back(MakeSinusoidTask(p));
         }
     } catch (const InputError& e) {
-        wb.SetError(e.what());
+        host.SetError(e.what());
         return;
     }
     m_cells.clear();
@@ -118,32 +118,26 @@ void SinusoidSweepView::Start(Workbench& wb, bool in_place) {
     m_plot.auto_fit = true;
     const CompletionSettings settings = m_settings;
     const size_t n_periods = tasks.size();
-    auto body = [models, tasks, settings, n_periods](JobControl& control, const std::function<void(Item)>& emit) {
+    auto body = [models, tasks, settings, n_periods](Job<Item>::Context& job) {
         for (size_t mi = 0; mi < models.size(); ++mi)
             for (size_t pi = 0; pi < n_periods; ++pi)
                 for (int t = 0; t < settings.trials; ++t) {
-                    if (control.Cancelled()) return;
-                    emit(Item{mi * n_periods + pi, RunTrial(tasks[pi], *models[mi], settings, t)});
-                    control.done++;
+                    if (job.Cancelled()) return;
+                    job.Emit(Item{mi * n_periods + pi, RunTrial(tasks[pi], *models[mi], settings, t)});
+                    job.AddProgress();
                 }
     };
     const int total = static_cast<int>(m_cells.size()) * settings.trials;
-    if (in_place) {
-        JobControl control;
-        control.total = total;
-        body(control, [this](Item item) { m_cells[item.cell].trials.push_back(std::move(item.trial)); });
-        RebuildPlotData();
-        wb.SetStatus("sinusoid sweep: " + std::to_string(total) + " trials");
-    } else {
-        m_job.Start("Sinusoid sweep", total, body);
-        RebuildPlotData();
-    }
+    m_job.Start({.name = "Sinusoid sweep", .total = total, .in_place = in_place}, body);
+    Poll();
+    RebuildPlotData();
+    if (in_place) host.SetStatus("sinusoid sweep: " + std::to_string(total) + " trials");
 }
 
 void SinusoidSweepView::Poll() {
-    std::vector<Item> items = m_job.Drain();
-    if (items.empty()) return;
-    for (Item& item : items)
+    Job<Item>::Update update = m_job.Poll();
+    if (update.results.empty()) return;
+    for (Item& item : update.results)
         if (item.cell < m_cells.size()) m_cells[item.cell].trials.push_back(std::move(item.trial));
     RebuildPlotData();
 }
@@ -177,13 +171,13 @@ void SinusoidSweepView::RebuildPlotData() {
     }
 }
 
-void SinusoidSweepView::OnSceneOpened(Workbench& wb) {
-    if (m_run_on_open) Start(wb, true);
+void SinusoidSweepView::OnSceneOpened(ViewHost& host) {
+    if (m_run_on_open) Start(host, true);
 }
 
 // ---- navigator ---------------------------------------------------------------------------
 
-void SinusoidSweepView::DrawNavigator(Workbench&) {
+void SinusoidSweepView::DrawNavigator(ViewHost&) {
     ImGui::TextDisabled("FUNCTION FAMILIES");
     for (SinusoidFamily f : kSinusoidFamilies) {
         if (ImGui::Selectable(SinusoidFamilyFormula(f), m_params.family == f)) m_params.family = f;
@@ -206,7 +200,7 @@ void SinusoidSweepView::DrawNavigator(Workbench&) {
 
 // ---- canvas ------------------------------------------------------------------------------
 
-void SinusoidSweepView::DrawCanvas(Workbench& wb) {
+void SinusoidSweepView::DrawCanvas(ViewHost& host) {
     Poll();
     char detail[200];
     std::snprintf(detail, sizeof detail, "%s, %d trials a cell, %zu model%s",
@@ -214,7 +208,7 @@ void SinusoidSweepView::DrawCanvas(Workbench& wb) {
                   m_models.size(), m_models.size() == 1 ? "" : "s");
     HeaderLine("DTW against context periods", detail, 130.0f);
     bool cancel = false;
-    if (RunButton("sweep/run", m_job.Running(), &cancel, "Run sweep (F5)")) Start(wb, false);
+    if (RunButton("sweep/run", m_job.Running(), &cancel, "Run sweep (F5)")) Start(host, false);
     if (cancel) m_job.Cancel();
     if (m_job.Running()) {
         char label[64];
@@ -283,7 +277,7 @@ void SinusoidSweepView::DrawCanvas(Workbench& wb) {
 
 // ---- inspector ---------------------------------------------------------------------------
 
-void SinusoidSweepView::DrawInspector(Workbench& wb) {
+void SinusoidSweepView::DrawInspector(ViewHost& host) {
     const ImGuiTreeNodeFlags open = ImGuiTreeNodeFlags_DefaultOpen;
     if (ImGui::CollapsingHeader("Function", open)) {
         SinusoidParams p = m_params;
@@ -312,7 +306,7 @@ void SinusoidSweepView::DrawInspector(Workbench& wb) {
         if (!m_periods_error.empty()) ImGui::TextColored(kRed, "%s", m_periods_error.c_str());
     }
     if (ImGui::CollapsingHeader("Models", open)) {
-        std::vector<std::string> names = wb.ModelNames();  // the built-ins and the panel's server model
+        std::vector<std::string> names = host.ModelNames();  // the built-ins and the panel's server model
         for (const std::string& m : m_models)
             if (std::find(names.begin(), names.end(), m) == names.end()) names.push_back(m);
         for (const std::string& name : names) {
@@ -332,7 +326,7 @@ void SinusoidSweepView::DrawInspector(Workbench& wb) {
 
 // ---- prompt pane -------------------------------------------------------------------------
 
-void SinusoidSweepView::DrawPromptPane(Workbench& wb) {
+void SinusoidSweepView::DrawPromptPane(ViewHost& host) {
     if (m_selected_cell < 0 || m_selected_cell >= static_cast<int>(m_cells.size())) {
         ImGui::TextDisabled("Run the sweep, then click a cell of the heatmap to see its prompt and completions.");
         return;
@@ -342,7 +336,7 @@ void SinusoidSweepView::DrawPromptPane(Workbench& wb) {
     ImGui::SameLine();
     ImGui::Text("%s, %g period%s: %s", cell.model.c_str(), cell.periods, cell.periods == 1 ? "" : "s",
                 SummaryLine(Summarise(cell.trials)).c_str());
-    PromptPane(wb, "sweep", cell.prompt, cell.trials, cell.model, m_selected_trial);
+    PromptPane(host, "sweep", cell.prompt, cell.trials, cell.model, m_selected_trial);
 }
 
 // ---- scene state -------------------------------------------------------------------------

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/jobs.h"
+#include "app/jobs/job.h"
 #include "app/view.h"
 #include "app/views/complete_common.h"
 #include "tasks/complete/series_tasks.h"
@@ -22,16 +22,16 @@ public:
     std::string Name() const override { return "sinusoid-sweep"; }
     std::string Title() const override { return "Sinusoid sweep"; }
 
-    void DrawNavigator(Workbench& wb) override;
-    void DrawCanvas(Workbench& wb) override;
-    void DrawInspector(Workbench& wb) override;
-    void DrawPromptPane(Workbench& wb) override;
+    void DrawNavigator(ViewHost& host) override;
+    void DrawCanvas(ViewHost& host) override;
+    void DrawInspector(ViewHost& host) override;
+    void DrawPromptPane(ViewHost& host) override;
 
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
-    void OnSceneOpened(Workbench& wb) override;
+    void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
-    void Predict(Workbench& wb) override { Start(wb, false); }
+    void Predict(ViewHost& host) override { Start(host, false); }
 
     struct Cell {
         std::string model;
@@ -40,7 +40,7 @@ public:
         std::vector<TrialResult> trials;
     };
     // Runs every (model, periods) cell; in place = on this thread (scenes, tests).
-    void Start(Workbench& wb, bool in_place);
+    void Start(ViewHost& host, bool in_place);
     bool Running() const { return m_job.Running(); }
     const std::vector<Cell>& Cells() const { return m_cells; }
 
@@ -60,7 +60,7 @@ private:
     std::string m_periods_edit, m_periods_error;
 
     std::vector<Cell> m_cells;
-    JobRunner<Item> m_job;
+    Job<Item> m_job;
     std::string m_run_label;  // what the cells were computed for
 
     // Plot buffers per model: x (periods, nudged apart), mean, mean - sd, mean + sd,

@@ -20,18 +20,18 @@ public:
     std::string Name() const override { return "sweeping"; }
     std::string Title() const override { return "Table sweeping (synthetic)"; }
 
-    void DrawNavigator(Workbench& wb) override;
-    void DrawCanvas(Workbench& wb) override;
-    void DrawInspector(Workbench& wb) override;
-    void DrawPromptPane(Workbench& wb) override;
+    void DrawNavigator(ViewHost& host) override;
+    void DrawCanvas(ViewHost& host) override;
+    void DrawInspector(ViewHost& host) override;
+    void DrawPromptPane(ViewHost& host) override;
 
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
-    void OnSceneOpened(Workbench& wb) override;
+    void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
-    void Predict(Workbench& wb) override { Run(wb); }
+    void Predict(ViewHost& host) override { Run(host); }
 
-    void Run(Workbench& wb);
+    void Run(ViewHost& host);
     const std::vector<TrialResult>& Trials() const { return m_trials; }
     bool Synthetic() const { return m_demo.synthetic; }
 
@@ -40,7 +40,7 @@ private:
     void Poll();
     void RebuildPlotData();
     // Loads m_csv_path; on error keeps the synthetic set and shows why.
-    void LoadCsv(Workbench* wb);
+    void LoadCsv(ViewHost* host);
 
     SweepingParams m_params;
     int m_demo_index = 0;

@@ -16,12 +16,13 @@
 #include <imgui_stdlib.h>
 
 #include "app/commands_pcfg.h"
+#include "app/jobs/stored_sweep_job.h"
 #include "app/keys.h"
 #include "app/panels/panels.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/views/complete_common.h"
-#include "app/views/pcfg_view.h"
-#include "app/workbench.h"
+#include "app/views/pcfg_choices.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "tasks/core/number_text.h"
 #include "tasks/model/builtin_pcfg_search.h"
@@ -39,9 +40,9 @@ namespace {
 // The heatmap and table draw one column per w: ImGui tables hold at most 64.
 constexpr int kMaxAxisValues = 24;
 constexpr int kMaxTableColumns = 64;  // what an ImGui table holds: runs of `gpm eval pcfg` may have more w
-constexpr int kMaxExamples = 100;
+constexpr int kMaxExamples = kPcfgViewMaxExamples;
 constexpr int kMaxTasksPerCell = 10000;
-constexpr long long kMaxSeed = 1ll << 53;  // what a JSON number holds exactly
+constexpr long long kMaxSeed = kPcfgViewMaxSeed;
 
 std::vector<PcfgCell> CellsOf(const std::vector<int>& ks, const std::vector<int>& ws) {
     PcfgSweepOptions grid;
@@ -150,44 +151,41 @@ PcfgSweepView::PcfgSweepView() {
     m_ws_edit = PcfgIntListText(m_params.ws);
 }
 
-PcfgSweepView::~PcfgSweepView() { Cancel(), m_job.Stop(); }
+PcfgSweepView::~PcfgSweepView() { m_job.Stop(); }
 
-void PcfgSweepView::Cancel() {
-    m_job.Cancel();
-    // Requests in flight end too; what they leave is not stored (a resume redoes it).
-    if (m_chain && m_job.Running()) m_chain->Get().Cancel();
-}
+// Requests in flight end too; what they leave is not stored (a resume redoes it).
+void PcfgSweepView::Cancel() { m_job.Cancel(); }
 
-void PcfgSweepView::StartRun(Workbench& wb) {
-    if (m_job.Running()) return wb.SetError("a PCFG sweep is running: wait for it or cancel it (Esc)");
-    if (!m_grid_error.empty()) return wb.SetError("cannot run: " + m_grid_error);
-    ExperimentStore* store = wb.Store();
+void PcfgSweepView::StartRun(ViewHost& host) {
+    if (m_job.Running()) return host.SetError("a PCFG sweep is running: wait for it or cancel it (Esc)");
+    if (!m_grid_error.empty()) return host.SetError("cannot run: " + m_grid_error);
+    ExperimentStore* store = host.Store();
     if (!store) return;
-    const PcfgRunSpec spec = SpecOf(m_params, wb.CurrentModelSpec(), wb.State().model);
+    const PcfgRunSpec spec = SpecOf(m_params, host.CurrentModelSpec(), host.PanelModel());
     // A model that cannot be made (a server without a URL, say) stores no run.
     std::string error;
-    if (!CreateModel(spec.model, &error)) return wb.SetError("cannot run: " + error);
+    if (!CreateModel(spec.model, &error)) return host.SetError("cannot run: " + error);
     Shown shown;
     try {
         shown.run = std::make_shared<PcfgRun>(CreatePcfgRun(*store, spec));
     } catch (const std::exception& e) {
-        return wb.SetError(std::string("cannot run: ") + e.what());
+        return host.SetError(std::string("cannot run: ") + e.what());
     }
     shown.summaries = SummarizePcfgRun(*shown.run, {});
-    Launch(wb, std::move(shown), "run", -1);
+    Launch(host, std::move(shown), "run", -1);
 }
 
-void PcfgSweepView::ResumeRun(Workbench& wb, int index) {
-    if (m_job.Running()) return wb.SetError("a PCFG sweep is running: wait for it or cancel it (Esc)");
+void PcfgSweepView::ResumeRun(ViewHost& host, int index) {
+    if (m_job.Running()) return host.SetError("a PCFG sweep is running: wait for it or cancel it (Esc)");
     if (index < 0 || index >= static_cast<int>(m_runs.size())) return;
     const Shown& shown = m_runs[static_cast<size_t>(index)];
-    if (!shown.stored) return wb.SetError("a scene's run is not stored: run it again with Run sweep");
-    if (shown.status == kRunFinished) return wb.SetError("run " + shown.run->run.id + " is finished");
-    Launch(wb, shown, "resumed", index);
+    if (!shown.stored) return host.SetError("a scene's run is not stored: run it again with Run sweep");
+    if (shown.status == kRunFinished) return host.SetError("run " + shown.run->run.id + " is finished");
+    Launch(host, shown, "resumed", index);
 }
 
-void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb, int replaces) {
-    ExperimentStore* store = wb.Store();
+void PcfgSweepView::Launch(ViewHost& host, Shown shown, const std::string& verb, int replaces) {
+    ExperimentStore* store = host.Store();
     if (!store) return;
     // What the store holds now: another process may have added to the run.
     if (replaces >= 0) {
@@ -195,23 +193,23 @@ void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb, 
             shown.results = store->Results(shown.run->run.id);
             shown.summaries = SummarizePcfgRun(*shown.run, shown.results);
         } catch (const StoreError& e) {
-            return wb.SetError(std::string("cannot resume: ") + e.what());
+            return host.SetError(std::string("cannot resume: ") + e.what());
         }
     }
     // The key variable, concurrency and limits are the model panel's: they are not
     // part of what a run is, and a resume after a restart must use today's.
     ModelSpec model = shown.run->spec.model;
-    const ModelSpec panel = wb.CurrentModelSpec();
+    const ModelSpec panel = host.CurrentModelSpec();
     model.api_key_env = panel.api_key_env;
     model.concurrency = panel.concurrency;
     model.requests_per_minute = panel.requests_per_minute;
     model.request_timeout_s = panel.request_timeout_s;
     std::string error;
     std::shared_ptr<SweepModelChain> chain =
-        SweepModelChain::Create(model, *store, CachePolicy::Auto, &error, wb.SharedLog());
+        SweepModelChain::Create(model, *store, CachePolicy::Auto, &error, host.SharedLog());
     if (!chain) {
         if (replaces < 0) store->SetRunStatus(shown.run->run.id, kRunCancelled);  // a new run: resumable later
-        return wb.SetError(error);
+        return host.SetError(error);
     }
     if (replaces >= 0) m_runs.erase(m_runs.begin() + replaces);
     UseSweepLimits(chain->Base());
@@ -226,38 +224,26 @@ void PcfgSweepView::Launch(Workbench& wb, Shown shown, const std::string& verb, 
     m_cell_run = -1;
     Select(0, compare);
     m_chain = chain;
-    auto failure = std::make_shared<std::string>();
-    m_job_failure = failure;
     const int concurrency = DefaultConcurrency(model);
-    m_job.Start("PCFG " + verb + " " + run->run.id, run->Total(),
-                [run, chain, store, stored, concurrency, failure](JobControl& job, const auto& emit) {
-                    SweepControl control;
-                    control.concurrency = concurrency;
-                    control.cancel = &job.cancel;
-                    control.on_progress = [&job](const SweepProgress& p) { job.done = p.done; };
-                    control.on_result = [&](const ResultRecord& r) { emit(r); };
-                    job.done = static_cast<int>(stored.size());
-                    try {
-                        RunPcfgRun(*run, chain->Get(), store, control, stored);
-                    } catch (const std::exception& e) {
-                        *failure = e.what();  // read by Poll once the job has ended
-                    }
+    m_job.Start({.name = "PCFG " + verb + " " + run->run.id, .total = run->Total(), .model = ChainModel(chain)},
+                [run, chain, store, stored, concurrency](Job<ResultRecord>::Context& job) {
+                    job.SetProgress(static_cast<int>(stored.size()));
+                    RunStoredSweep<ResultRecord>(
+                        job, concurrency,
+                        [&](const SweepControl& control) { RunPcfgRun(*run, chain->Get(), store, control, stored); },
+                        [](const ResultRecord& r) { return r; });
                 });
-    m_job_was_running = true;
-    wb.SetStatus("PCFG run " + run->run.id + ": " + WithCommas(run->Total()) + " tasks, stored in " + store->Path());
+    host.SetStatus("PCFG run " + run->run.id + ": " + WithCommas(run->Total()) + " tasks, stored in " + store->Path());
 }
 
-void PcfgSweepView::Poll(Workbench& wb) {
-    // Running() first: once it is false the worker has emitted everything, so this
-    // Drain() holds the last results too.
-    const bool running = m_job.Running();
-    std::vector<ResultRecord> fresh = m_job.Drain();
+void PcfgSweepView::Poll(ViewHost& host) {
+    Job<ResultRecord>::Update update = m_job.Poll();
     auto it = std::find_if(m_runs.begin(), m_runs.end(), [&](const Shown& s) { return s.stored && s.run->run.id == m_running_id; });
-    if (!fresh.empty() && it != m_runs.end()) {
-        for (ResultRecord& r : fresh) it->results.push_back(std::move(r));
+    if (!update.results.empty() && it != m_runs.end()) {
+        for (ResultRecord& r : update.results) it->results.push_back(std::move(r));
         it->summaries = SummarizePcfgRun(*it->run, it->results);
     }
-    if (m_job_was_running && !running) {
+    if (update.finished) {
         if (it != m_runs.end()) {
             it->status = DoneCount(*it) >= it->run->Total() ? kRunFinished : kRunCancelled;
             const std::vector<double> averages = Averages(it->summaries);
@@ -267,27 +253,25 @@ void PcfgSweepView::Poll(Workbench& wb) {
                                  (averages.size() > 1 ? FormatMeanSd(averages) : std::string(average)) + "% over cells";
             if (it->status == kRunCancelled) status += " (cancelled: right-click the run > Resume continues it)";
             if (m_chain) status += "; " + std::to_string(m_chain->Cache().Hits()) + " from the cache";
-            wb.SetStatus(status);
+            host.SetStatus(status);
             // A server that failed is said out loud: its zeros are not a result.
             int errors = 0;
             const ResultRecord* first = nullptr;
             for (const ResultRecord& r : it->results)
                 if (!r.error.empty() && errors++ == 0) first = &r;
             if (first)
-                wb.SetError("PCFG run " + it->run->run.id + ": " + std::to_string(errors) + " of " +
+                host.SetError("PCFG run " + it->run->run.id + ": " + std::to_string(errors) + " of " +
                             std::to_string(it->results.size()) + " tasks failed at the model; the first: " + first->error);
         }
-        if (m_job_failure && !m_job_failure->empty()) wb.SetError("the PCFG sweep stopped: " + *m_job_failure);
-        m_job_failure.reset();
+        if (!update.failure.empty()) host.SetError("the PCFG sweep stopped: " + update.failure);
         m_chain.reset();
         m_running_id.clear();
     }
-    m_job_was_running = running;
 }
 
-void PcfgSweepView::ReloadStoredRuns(Workbench& wb) {
+void PcfgSweepView::ReloadStoredRuns(ViewHost& host) {
     m_store_loaded = true;
-    ExperimentStore* store = wb.Store();
+    ExperimentStore* store = host.Store();
     if (!store) return;
     std::vector<Shown> runs;
     for (Shown& s : m_runs)  // the scene's runs and the one running stay as they are
@@ -310,9 +294,9 @@ void PcfgSweepView::ReloadStoredRuns(Workbench& wb) {
             }
         }
     } catch (const StoreError& e) {
-        wb.SetError(std::string("cannot read the PCFG runs: ") + e.what());
+        host.SetError(std::string("cannot read the PCFG runs: ") + e.what());
     }
-    if (damaged > 0) wb.SetError(std::to_string(damaged) + " stored PCFG run(s) cannot be shown: " + first_problem);
+    if (damaged > 0) host.SetError(std::to_string(damaged) + " stored PCFG run(s) cannot be shown: " + first_problem);
     m_runs = std::move(runs);
     // The selection follows the runs by id.
     const auto find = [&](const std::string& id) {
@@ -336,28 +320,28 @@ void PcfgSweepView::Select(int primary, int compare) {
     if (m_cell_run != m_primary && m_cell_run != m_compare) m_cell_run = -1;
 }
 
-void PcfgSweepView::RunSceneRuns(Workbench& wb) {
+void PcfgSweepView::RunSceneRuns(ViewHost& host) {
     std::vector<Shown> runs;
     for (const SceneRun& scene : m_scene_runs) {
         PcfgSweepParams p = m_params;
         p.alphabet = scene.alphabet;
         p.random_seed = scene.random_seed;
         p.alphabet_count = scene.alphabet_count;
-        ModelSpec model = wb.CurrentModelSpec();
+        ModelSpec model = host.CurrentModelSpec();
         model.name = scene.model;
         Shown s;
         s.stored = false;
         std::string error;
         std::unique_ptr<Model> m = CreateModel(model, &error);
-        if (!m) return wb.SetError("scene: pcfg-sweep.runs: " + error);
+        if (!m) return host.SetError("scene: pcfg-sweep.runs: " + error);
         UseSweepLimits(*m);
         try {
-            s.run = std::make_shared<PcfgRun>(PlanPcfgRun(SpecOf(p, model, wb.State().model)));
+            s.run = std::make_shared<PcfgRun>(PlanPcfgRun(SpecOf(p, model, host.PanelModel())));
             SweepControl control;
             control.on_result = [&](const ResultRecord& r) { s.results.push_back(r); };
             s.status = RunPcfgRun(*s.run, *m, nullptr, control);
         } catch (const std::exception& e) {
-            return wb.SetError(std::string("scene: pcfg-sweep.runs: ") + e.what());
+            return host.SetError(std::string("scene: pcfg-sweep.runs: ") + e.what());
         }
         s.summaries = SummarizePcfgRun(*s.run, s.results);
         runs.push_back(std::move(s));
@@ -367,18 +351,18 @@ void PcfgSweepView::RunSceneRuns(Workbench& wb) {
     if (m_cell_k >= 0 && m_primary >= 0) m_cell_run = m_primary;
 }
 
-void PcfgSweepView::OnSceneOpened(Workbench& wb) {
-    if (!m_scene_runs.empty()) RunSceneRuns(wb);
+void PcfgSweepView::OnSceneOpened(ViewHost& host) {
+    if (!m_scene_runs.empty()) RunSceneRuns(host);
 }
 
 // ---- navigator -----------------------------------------------------------------------
 
-void PcfgSweepView::DrawNavigator(Workbench& wb) {
-    Poll(wb);
-    if (!m_store_loaded) ReloadStoredRuns(wb);
+void PcfgSweepView::DrawNavigator(ViewHost& host) {
+    Poll(host);
+    if (!m_store_loaded) ReloadStoredRuns(host);
     ImGui::TextDisabled("RUNS");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Reload")) ReloadStoredRuns(wb);
+    if (ImGui::SmallButton("Reload")) ReloadStoredRuns(host);
     widgets::RecordItem("pcfg-sweep/reload");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("read the PCFG runs of the experiment store again");
     if (m_runs.empty()) {
@@ -423,12 +407,12 @@ void PcfgSweepView::DrawNavigator(Workbench& wb) {
         ImGui::SameLine();
         ImGui::TextDisabled("%s", s.status == kRunFinished ? "" : s.status == kRunRunning ? "(running)" : "(cancelled)");
     }
-    if (use_settings >= 0) UseSettingsOf(wb, m_runs[static_cast<size_t>(use_settings)]);
-    if (resume >= 0) ResumeRun(wb, resume);
-    DrawDeletePopup(wb);
+    if (use_settings >= 0) UseSettingsOf(host, m_runs[static_cast<size_t>(use_settings)]);
+    if (resume >= 0) ResumeRun(host, resume);
+    DrawDeletePopup(host);
 }
 
-void PcfgSweepView::DrawDeletePopup(Workbench& wb) {
+void PcfgSweepView::DrawDeletePopup(ViewHost& host) {
     if (m_delete_id.empty()) return;
     if (!ImGui::IsPopupOpen("Delete run?")) {
         ImGui::OpenPopup("Delete run?");
@@ -446,7 +430,7 @@ void PcfgSweepView::DrawDeletePopup(Workbench& wb) {
                 WithCommas(DoneCount(*it)).c_str());
     ImGui::TextDisabled("This cannot be undone. The completion cache keeps its answers.");
     if (ImGui::Button("Delete")) {
-        DeleteRun(wb, static_cast<int>(it - m_runs.begin()));
+        DeleteRun(host, static_cast<int>(it - m_runs.begin()));
         m_delete_id.clear();
         ImGui::CloseCurrentPopup();
     }
@@ -459,18 +443,18 @@ void PcfgSweepView::DrawDeletePopup(Workbench& wb) {
     ImGui::EndPopup();
 }
 
-void PcfgSweepView::DeleteRun(Workbench& wb, int index) {
+void PcfgSweepView::DeleteRun(ViewHost& host, int index) {
     if (index < 0 || index >= static_cast<int>(m_runs.size())) return;
     const Shown& shown = m_runs[static_cast<size_t>(index)];
-    if (!shown.stored) return wb.SetError("a scene's run is not stored: there is nothing to delete");
-    if (shown.run->run.id == m_running_id) return wb.SetError("the run is running: cancel it first (Esc)");
-    ExperimentStore* store = wb.Store();
+    if (!shown.stored) return host.SetError("a scene's run is not stored: there is nothing to delete");
+    if (shown.run->run.id == m_running_id) return host.SetError("the run is running: cancel it first (Esc)");
+    ExperimentStore* store = host.Store();
     if (!store) return;
     const std::string id = shown.run->run.id;
     try {
         store->DeleteRun(id);
     } catch (const StoreError& e) {
-        return wb.SetError("cannot delete run " + id + ": " + e.what());
+        return host.SetError("cannot delete run " + id + ": " + e.what());
     }
     const std::string primary = m_selected_id == id ? "" : m_selected_id, compared = m_compared_id == id ? "" : m_compared_id;
     m_runs.erase(m_runs.begin() + index);
@@ -482,10 +466,10 @@ void PcfgSweepView::DeleteRun(Workbench& wb, int index) {
     m_cell_run = -1;
     const int p = find(primary);
     Select(p >= 0 ? p : (m_runs.empty() ? -1 : 0), find(compared));
-    wb.SetStatus("deleted PCFG run " + id);
+    host.SetStatus("deleted PCFG run " + id);
 }
 
-void PcfgSweepView::UseSettingsOf(Workbench& wb, const Shown& s) {
+void PcfgSweepView::UseSettingsOf(ViewHost& host, const Shown& s) {
     const PcfgRunSpec& spec = s.run->spec;
     // `gpm eval pcfg` allows larger grids than the inspector edits.
     const auto beyond = [](const std::vector<int>& v, int hi) {
@@ -493,7 +477,7 @@ void PcfgSweepView::UseSettingsOf(Workbench& wb, const Shown& s) {
     };
     if (beyond(spec.grid.ks, 256) || beyond(spec.grid.ws, 255) || spec.grid.tasks_per_cell > kMaxTasksPerCell ||
         spec.grid.task.examples > kMaxExamples || spec.grid.first_seed > static_cast<std::uint64_t>(kMaxSeed))
-        return wb.SetError("this run's grid is larger than the inspector edits (at most " + std::to_string(kMaxAxisValues) +
+        return host.SetError("this run's grid is larger than the inspector edits (at most " + std::to_string(kMaxAxisValues) +
                            " values of k <= 256 and w <= 255, " + WithCommas(kMaxTasksPerCell) + " tasks a cell, " +
                            std::to_string(kMaxExamples) + " examples): run it again with gpm eval pcfg");
     m_params.ks = spec.grid.ks;
@@ -516,9 +500,9 @@ void PcfgSweepView::UseSettingsOf(Workbench& wb, const Shown& s) {
 
 // ---- canvas ----------------------------------------------------------------------------
 
-void PcfgSweepView::DrawCanvas(Workbench& wb) {
-    Poll(wb);
-    const ModelSpec model = wb.CurrentModelSpec();
+void PcfgSweepView::DrawCanvas(ViewHost& host) {
+    Poll(host);
+    const ModelSpec model = host.CurrentModelSpec();
     const std::vector<PcfgCell> cells = CellsOf(m_params.ks, m_params.ws);
     const long long total = static_cast<long long>(cells.size()) * m_params.tasks_per_cell *
                             static_cast<long long>(PcfgSweepAlphabetSpecs(m_params).size());
@@ -527,7 +511,7 @@ void PcfgSweepView::DrawCanvas(Workbench& wb) {
                                 WithCommas(total) + " tasks",
                             130.0f);
     bool cancel = false;
-    if (complete_ui::RunButton("pcfg-sweep/run", m_job.Running(), &cancel, "Run sweep (F5)")) StartRun(wb);
+    if (complete_ui::RunButton("pcfg-sweep/run", m_job.Running(), &cancel, "Run sweep (F5)")) StartRun(host);
     if (cancel) Cancel();
     if (m_job.Running()) {
         char label[96];
@@ -549,7 +533,7 @@ void PcfgSweepView::DrawCanvas(Workbench& wb) {
     }
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     if (m_compare < 0) {
-        DrawRunColumn(wb, m_primary, avail.x, avail.y - 1, "##runA");
+        DrawRunColumn(host, m_primary, avail.x, avail.y - 1, "##runA");
         return;
     }
     // The difference first: it is what the comparison is for.
@@ -562,13 +546,12 @@ void PcfgSweepView::DrawCanvas(Workbench& wb) {
     const float spacing = ImGui::GetStyle().ItemSpacing.x;
     const float half = std::floor((avail.x - spacing) * 0.5f);
     const float h = ImGui::GetContentRegionAvail().y - 1;  // a whole child leaves the canvas a scrollbar
-    DrawRunColumn(wb, m_primary, half, h, "##runA");
+    DrawRunColumn(host, m_primary, half, h, "##runA");
     ImGui::SameLine();
-    DrawRunColumn(wb, m_compare, avail.x - half - spacing, h, "##runB");
+    DrawRunColumn(host, m_compare, avail.x - half - spacing, h, "##runB");
 }
 
-void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float height, const char* id) {
-    (void)wb;
+void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float height, const char* id) {
     const Shown& s = m_runs[static_cast<size_t>(index)];
     const PcfgRunSpec& spec = s.run->spec;
     ImGui::BeginChild(id, ImVec2(width, height), false);
@@ -693,7 +676,7 @@ void PcfgSweepView::DrawRunColumn(Workbench& wb, int index, float width, float h
 
 // ---- inspector -------------------------------------------------------------------------
 
-void PcfgSweepView::DrawInspector(Workbench& wb) {
+void PcfgSweepView::DrawInspector(ViewHost& host) {
     const ImGuiTreeNodeFlags open = ImGuiTreeNodeFlags_DefaultOpen;
     if (ImGui::CollapsingHeader("Grid", open)) {
         bool changed = false;
@@ -749,8 +732,8 @@ void PcfgSweepView::DrawInspector(Workbench& wb) {
         }
     }
     if (ImGui::CollapsingHeader("Model", open)) {
-        DrawModelSettings(wb);
-        if (wb.CurrentModelSpec().name == PcfgSearchModel::kName) {
+        host.DrawModelPanel();
+        if (host.CurrentModelSpec().name == PcfgSearchModel::kName) {
             ImGui::PushTextWrapPos(0);
             ImGui::TextDisabled("In a sweep, %s stops after %s search steps a task (not a time budget), so runs repeat "
                                 "exactly.",
@@ -762,9 +745,9 @@ void PcfgSweepView::DrawInspector(Workbench& wb) {
 
 // ---- prompt pane -----------------------------------------------------------------------
 
-void PcfgSweepView::DrawPromptPane(Workbench& wb) { DrawCellTasks(wb); }
+void PcfgSweepView::DrawPromptPane(ViewHost& host) { DrawCellTasks(host); }
 
-void PcfgSweepView::DrawCellTasks(Workbench& wb) {
+void PcfgSweepView::DrawCellTasks(ViewHost& host) {
     if (m_cell_run < 0 || m_cell_run >= static_cast<int>(m_runs.size())) {
         ImGui::TextDisabled("Click a cell of a heatmap to see its tasks, their prompts and the model's answers.");
         return;
@@ -853,41 +836,33 @@ void PcfgSweepView::DrawCellTasks(Workbench& wb) {
     const float room = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x - ImGui::GetItemRectMax().x;
     if (room > open_w + 2 * ImGui::GetStyle().ItemSpacing.x) ImGui::SameLine();  // else on a line of its own
     if (ImGui::SmallButton(open_label)) {
-        PcfgViewParams p;
-        p.k = r->k;
-        p.w = r->w;
-        p.examples = s.run->spec.grid.task.examples;
-        p.seed = r->seed;
+        // The PCFG view's own scene fields (PcfgView::LoadState).
+        nlohmann::json selection{{"k", r->k}, {"w", r->w}, {"examples", s.run->spec.grid.task.examples}, {"seed", r->seed}};
         const std::string& alphabet = s.run->spec.alphabets[static_cast<size_t>(m_cell_alphabet)];
         if (const auto seed = RandomSeedOf(alphabet); seed && *seed <= static_cast<std::uint64_t>(kMaxSeed)) {
-            p.alphabet = "random";
-            p.random_seed = *seed;
+            selection["alphabet"] = "random";
+            selection["random_seed"] = *seed;
         } else {
-            p.alphabet = alphabet;
+            selection["alphabet"] = alphabet;
         }
-        if (!IsPreset(p.alphabet)) {
-            wb.SetError("the PCFG view offers the preset alphabets; this run's is " + alphabet);
-        } else {
-            for (const auto& view : wb.Views())
-                if (auto* pcfg = dynamic_cast<PcfgView*>(view.get())) {
-                    pcfg->Show(p);
-                    wb.State().view = pcfg->Name();
-                }
-        }
+        if (!IsPreset(selection["alphabet"].get<std::string>()))
+            host.SetError("the PCFG view offers the preset alphabets; this run's is " + alphabet);
+        else
+            host.OpenView("pcfg", selection);
     }
     widgets::RecordItem("pcfg-sweep/open_task");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
     ImGui::TextDisabled("PROGRAM");
-    complete_ui::MonoText(wb, r->program);
+    complete_ui::MonoText(host, r->program);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
     if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(r->prompt.c_str());
-    complete_ui::MonoText(wb, r->prompt);
+    complete_ui::MonoText(host, r->prompt);
     ImGui::Separator();
     ImGui::TextDisabled("COMPLETION");
     if (!r->completion.error.empty()) complete_ui::WrappedText(kRed, "model error: " + r->completion.error);
     else if (r->completion.text.empty()) ImGui::TextDisabled("(empty%s)", r->completion.finish_reason == "no_program" ? ": no program found" : "");
-    else complete_ui::MonoText(wb, r->completion.text);
+    else complete_ui::MonoText(host, r->completion.text);
     ImGui::TextDisabled("finish %s, %s%s", r->completion.finish_reason.empty() ? "-" : r->completion.finish_reason.c_str(),
                         ui::LatencyText(s.run->spec.model.name, r->completion.latency_ms).c_str(),
                         r->completion.cached ? ", from the cache" : "");

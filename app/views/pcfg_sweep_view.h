@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "app/jobs.h"
+#include "app/jobs/job.h"
 #include "app/sweep/pcfg_sweep.h"
 #include "app/view.h"
 
@@ -45,16 +45,16 @@ public:
     std::string Name() const override { return "pcfg-sweep"; }
     std::string Title() const override { return "PCFG sweep"; }
 
-    void DrawNavigator(Workbench& wb) override;
-    void DrawCanvas(Workbench& wb) override;
-    void DrawInspector(Workbench& wb) override;
-    void DrawPromptPane(Workbench& wb) override;
+    void DrawNavigator(ViewHost& host) override;
+    void DrawCanvas(ViewHost& host) override;
+    void DrawInspector(ViewHost& host) override;
+    void DrawPromptPane(ViewHost& host) override;
 
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
-    void OnSceneOpened(Workbench& wb) override;
+    void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
-    void Predict(Workbench& wb) override { StartRun(wb); }
+    void Predict(ViewHost& host) override { StartRun(host); }
     void CancelRunning() override { Cancel(); }
 
     // A run shown in the navigator: stored, or a scene's (kept nowhere). While a
@@ -69,16 +69,16 @@ public:
 
     // Plans and starts a stored run of the inspector's settings on a worker; errors
     // go to the status bar and change nothing.
-    void StartRun(Workbench& wb);
+    void StartRun(ViewHost& host);
     // Continues a cancelled stored run (index into Runs()).
-    void ResumeRun(Workbench& wb, int index);
+    void ResumeRun(ViewHost& host, int index);
     void Cancel();
     bool Running() const { return m_job.Running(); }
     // Removes a stored run (index into Runs()) from the store and the list; not the
     // one running. The navigator asks first ("Delete run...").
-    void DeleteRun(Workbench& wb, int index);
+    void DeleteRun(ViewHost& host, int index);
     // Reads the store's PCFG runs again (the one running stays).
-    void ReloadStoredRuns(Workbench& wb);
+    void ReloadStoredRuns(ViewHost& host);
 
     // For tests.
     const std::vector<Shown>& Runs() const { return m_runs; }
@@ -86,7 +86,7 @@ public:
     int Compared() const { return m_compare; }
     const PcfgSweepParams& Params() const { return m_params; }
     // Moves finished results from the worker into their run; every frame.
-    void Poll(Workbench& wb);
+    void Poll(ViewHost& host);
 
 private:
     struct SceneRun {
@@ -97,17 +97,17 @@ private:
     };
     // Starts `shown` on a worker, stored: a new run, or (replaces >= 0) the run at
     // that index of m_runs, resumed. Changes nothing when its model cannot be made.
-    void Launch(Workbench& wb, Shown shown, const std::string& verb, int replaces);
+    void Launch(ViewHost& host, Shown shown, const std::string& verb, int replaces);
     // "Use its settings": the run's grid and alphabet into the inspector, if it can
     // hold them.
-    void UseSettingsOf(Workbench& wb, const Shown& shown);
+    void UseSettingsOf(ViewHost& host, const Shown& shown);
     // A scene's runs, in place and kept nowhere.
-    void RunSceneRuns(Workbench& wb);
+    void RunSceneRuns(ViewHost& host);
     void Select(int primary, int compare);
 
-    void DrawRunColumn(Workbench& wb, int index, float width, float height, const char* id);
-    void DrawDeletePopup(Workbench& wb);
-    void DrawCellTasks(Workbench& wb);
+    void DrawRunColumn(ViewHost& host, int index, float width, float height, const char* id);
+    void DrawDeletePopup(ViewHost& host);
+    void DrawCellTasks(ViewHost& host);
 
     PcfgSweepParams m_params;
     std::string m_ks_edit, m_ws_edit, m_grid_error;
@@ -124,11 +124,9 @@ private:
 
     std::string m_delete_id;  // the run the "Delete run?" popup asks about
 
-    JobRunner<ResultRecord> m_job;
-    std::shared_ptr<SweepModelChain> m_chain;
-    std::shared_ptr<std::string> m_job_failure;
+    Job<ResultRecord> m_job;
+    std::shared_ptr<SweepModelChain> m_chain;  // the running sweep's, for its cache figures
     std::string m_running_id;
-    bool m_job_was_running = false;
 };
 
 }  // namespace gpm

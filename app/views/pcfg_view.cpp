@@ -14,7 +14,7 @@
 
 #include "app/panels/panels.h"
 #include "app/views/complete_common.h"
-#include "app/workbench.h"
+#include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "widgets/arc_palette.h"
@@ -30,9 +30,9 @@ namespace {
 
 // The view draws every symbol as a chip: k and the examples are bounded so that a
 // frame stays cheap (an answer can be 4k symbols long).
-constexpr int kMaxK = 256;
-constexpr int kMaxExamples = 100;
-constexpr long long kMaxSeed = 1ll << 53;  // what a JSON number holds exactly
+constexpr int kMaxK = kPcfgViewMaxK;
+constexpr int kMaxExamples = kPcfgViewMaxExamples;
+constexpr long long kMaxSeed = kPcfgViewMaxSeed;
 constexpr const char* kFormat = "paper";
 constexpr const char* kArrow = "\u2192";
 
@@ -43,36 +43,6 @@ std::vector<PcfgCell> PaperCells() { return PcfgSweepCells(PcfgSweepOptions{}); 
 
 // ---- parameters ----------------------------------------------------------------------
 
-const std::vector<std::string>& PcfgViewAlphabets() {
-    static const std::vector<std::string> names = {"digits", "spaced-digits", "letters", "paper", "random"};
-    return names;
-}
-
-const char* PcfgAlphabetTitle(const std::string& name) {
-    if (name == "spaced-digits") return "spaced digits";
-    if (name == "paper") return "paper (offence, Subject, ...)";
-    if (name == "random") return "random words";
-    return name.c_str();
-}
-
-std::string PcfgParamsProblem(const PcfgViewParams& p) {
-    if (p.k < 1 || p.k > kMaxK) return "k must be 1.." + std::to_string(kMaxK) + " (got " + std::to_string(p.k) + ")";
-    if (p.w < 0) return "w must be 0 or more (got " + std::to_string(p.w) + ")";
-    // b binary operations read b + 1 chunks of the input, and a unary one needs a
-    // chunk too: a k-token input takes at most k - 1 operations.
-    if (p.w >= p.k)
-        return "w must be below k: a " + std::to_string(p.k) + "-token input allows w up to " + std::to_string(p.k - 1) +
-               " (got w " + std::to_string(p.w) + ")";
-    if (p.examples < 0 || p.examples > kMaxExamples)
-        return "examples must be 0.." + std::to_string(kMaxExamples) + " (got " + std::to_string(p.examples) + ")";
-    const auto& names = PcfgViewAlphabets();
-    if (std::find(names.begin(), names.end(), p.alphabet) == names.end()) return "unknown alphabet \"" + p.alphabet + "\"";
-    return "";
-}
-
-std::string PcfgAlphabetSpec(const PcfgViewParams& p) {
-    return p.alphabet == "random" ? "random:" + std::to_string(p.random_seed) : p.alphabet;
-}
 
 // ---- chips -------------------------------------------------------------------------
 
@@ -214,27 +184,6 @@ void ComparedChips(const std::vector<int>& predicted, const std::vector<int>& tr
 
 }  // namespace
 
-std::string PcfgVerdict(const PcfgTaskResult& r, bool* good) {
-    *good = false;
-    if (!r.completion.error.empty()) return "model error: " + r.completion.error;
-    if (!r.prediction) return "could not decode: " + r.decode_error;
-    std::string verdict;
-    const std::vector<int>& p = *r.prediction;
-    const size_t overlap = std::min(p.size(), r.expected.size());
-    int wrong = 0;
-    for (size_t i = 0; i < overlap; ++i) wrong += p[i] != r.expected[i];
-    if (r.correct) {
-        *good = true;
-        verdict = "correct";
-    } else if (p.size() != r.expected.size()) {
-        verdict = "wrong length: " + std::to_string(p.size()) + " symbols, expected " + std::to_string(r.expected.size());
-        if (overlap > 0) verdict += "; " + std::to_string(wrong) + " of the first " + std::to_string(overlap) + " wrong";
-    } else {
-        verdict = std::to_string(wrong) + " of " + std::to_string(r.expected.size()) + " wrong";
-    }
-    if (r.completion.finish_reason == "fallback") verdict += " (no rule fitted: the n-gram fallback answered)";
-    return verdict;
-}
 
 namespace {
 
@@ -265,8 +214,8 @@ std::vector<std::string> ProgramPieces(const std::string& prefix) {
 // The program in prefix notation, wrapped after "(" and ", " (ImGui wraps only at
 // spaces, and a deep program has long runs without one); at most four lines, the
 // whole text as a tooltip.
-void ProgramLines(Workbench& wb, const std::string& prefix) {
-    if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
+void ProgramLines(ViewHost& host, const std::string& prefix) {
+    if (host.Fonts().mono) ImGui::PushFont(host.Fonts().mono);
     // Room for the " ..." of a cut program, and a margin from the edge.
     const float width = std::max(60.0f, ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize(" ...").x - 4.0f);
     std::vector<std::string> lines(1);
@@ -283,7 +232,7 @@ void ProgramLines(Workbench& wb, const std::string& prefix) {
     ImGui::BeginGroup();
     for (const std::string& line : lines) ImGui::TextUnformatted(line.c_str());
     ImGui::EndGroup();
-    if (wb.Fonts().mono) ImGui::PopFont();
+    if (host.Fonts().mono) ImGui::PopFont();
     if (cut && ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
         ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
@@ -340,31 +289,35 @@ void PcfgView::Refresh() {
     if (m_job.Running()) CancelPrediction();
 }
 
-void PcfgView::Poll() {
-    for (PcfgTaskResult& r : m_job.Drain())
+void PcfgView::Poll(ViewHost& host) {
+    Job<PcfgTaskResult>::Update update = m_job.Poll();
+    for (PcfgTaskResult& r : update.results)
         if (r.prompt == m_prompt) {
             m_result = std::move(r);
             m_result_model = m_job_model;
+            bool good = false;
+            host.SetStatus(m_task.Id() + ": " + PcfgVerdict(*m_result, &good) + " (" + m_result_model + ")");
         }
+    if (!update.failure.empty()) host.SetError(update.failure);
 }
 
-void PcfgView::Predict(Workbench& wb) {
+void PcfgView::Predict(ViewHost& host) {
     Refresh();
     if (!m_error.empty()) {
-        wb.SetError("cannot predict: " + m_error);
+        host.SetError("cannot predict: " + m_error);
         return;
     }
     if (m_job.Running()) {
-        wb.SetError("a prediction is running: wait for it or cancel it");
+        host.SetError("a prediction is running: wait for it or cancel it");
         return;
     }
     std::string error;
-    std::unique_ptr<Model> model = wb.CreateModel(&error);
+    std::shared_ptr<Model> model = host.CreateModel(&error);
     if (!model) {
-        wb.SetError(error);
+        host.SetError(error);
         return;
     }
-    const ModelSettings& m = wb.State().model;
+    const ModelSettings& m = host.PanelModel();
     CompletionRequest params;
     params.temperature = m.temperature;
     params.top_p = m.top_p;
@@ -373,58 +326,41 @@ void PcfgView::Predict(Workbench& wb) {
     // The task's own bound unless the user asked for fewer tokens.
     params.max_tokens = std::min(m.max_tokens > 0 ? m.max_tokens : 1 << 20, PcfgMaxAnswerTokens(m_task, m_settings));
     m_job_model = model->Name();
-    if (model->IsBaseline()) {
-        // Built-ins answer in milliseconds: no thread needed.
-        try {
-            m_result = RunPcfgTask(m_task, m_settings, *model, params);
-            m_result_model = m_job_model;
-            bool good = false;
-            wb.SetStatus(m_task.Id() + ": " + PcfgVerdict(*m_result, &good) + " (" + m_result_model + ")");
-        } catch (const InputError& e) {
-            wb.SetError(e.what());
-        }
-        return;
-    }
-    std::shared_ptr<Model> shared(std::move(model));
     m_result.reset();
-    m_running_model = shared;
+    Model* raw = model.get();
     const PcfgTask task = m_task;
     const PcfgPromptSettings settings = m_settings;
     const std::string prompt = m_prompt;
-    m_job.Start("Asking " + shared->Name(), 1,
-                [shared, task, settings, params, prompt](JobControl& control, const auto& emit) {
+    // A baseline answers in place (the result is there this frame), a server on the
+    // worker; Cancel ends a request in flight.
+    m_job.Start({.name = "Asking " + model->Name(), .total = 1, .model = model, .quick = true},
+                [raw, task, settings, params, prompt](Job<PcfgTaskResult>::Context& job) {
                     try {
-                        emit(RunPcfgTask(task, settings, *shared, params));
+                        job.Emit(RunPcfgTask(task, settings, *raw, params));
                     } catch (const std::exception& e) {
                         // Shown like a failed request, so the pane says why.
                         PcfgTaskResult failed;
                         failed.prompt = prompt;
                         failed.expected = task.query.output;
                         failed.completion.error = e.what();
-                        emit(std::move(failed));
+                        job.Emit(std::move(failed));
                     }
-                    control.done++;
+                    job.AddProgress();
                 });
+    Poll(host);
 }
 
-void PcfgView::CancelPrediction() {
-    m_job.Cancel();
-    // Ends a request in flight instead of waiting for its timeout.
-    if (m_running_model) m_running_model->Cancel();
-}
+void PcfgView::CancelPrediction() { m_job.Cancel(); }
 
-PcfgView::~PcfgView() {
-    CancelPrediction();
-    m_job.Stop();
-}
+PcfgView::~PcfgView() { m_job.Stop(); }
 
-void PcfgView::OnSceneOpened(Workbench& wb) {
-    if (m_predict_on_open) Predict(wb);
+void PcfgView::OnSceneOpened(ViewHost& host) {
+    if (m_predict_on_open) Predict(host);
 }
 
 // ---- navigator -----------------------------------------------------------------------
 
-void PcfgView::DrawNavigator(Workbench&) {
+void PcfgView::DrawNavigator(ViewHost&) {
     ImGui::TextDisabled("PAPER GRID (k, w)");
     for (const PcfgCell& cell : PaperCells()) {
         char label[48];
@@ -441,9 +377,9 @@ void PcfgView::DrawNavigator(Workbench&) {
 
 // ---- canvas ---------------------------------------------------------------------------
 
-void PcfgView::DrawCanvas(Workbench& wb) {
+void PcfgView::DrawCanvas(ViewHost& host) {
     Refresh();
-    Poll();
+    Poll(host);
     char title[96];
     std::snprintf(title, sizeof title, "k %d, w %d, seed %llu", m_params.k, m_params.w,
                   static_cast<unsigned long long>(m_params.seed));
@@ -452,7 +388,7 @@ void PcfgView::DrawCanvas(Workbench& wb) {
                   m_settings.alphabet.Name().c_str());
     complete_ui::HeaderLine(title, m_error.empty() ? detail : "", 130.0f);
     bool cancel = false;
-    if (complete_ui::RunButton("pcfg/predict", m_job.Running(), &cancel, "Predict (F5)")) Predict(wb);
+    if (complete_ui::RunButton("pcfg/predict", m_job.Running(), &cancel, "Predict (F5)")) Predict(host);
     if (cancel) CancelPrediction();
     if (!m_error.empty()) {
         complete_ui::WrappedText(kRed, m_error);
@@ -461,21 +397,21 @@ void PcfgView::DrawCanvas(Workbench& wb) {
 
     ImGui::TextDisabled("program");
     ImGui::SameLine();
-    ProgramLines(wb, m_prefix);
+    ProgramLines(host, m_prefix);
     widgets::RecordItem("pcfg/program");
-    DrawPrediction(wb);
+    DrawPrediction(host);
     ImGui::Separator();
-    DrawExamples(wb);
+    DrawExamples(host);
 }
 
 // The verdict line under the program: what the model answered, or how to ask it.
-void PcfgView::DrawPrediction(Workbench& wb) {
+void PcfgView::DrawPrediction(ViewHost& host) {
     if (m_job.Running()) {
         ImGui::TextColored(kAmber, "asking %s ...", m_job_model.c_str());
         return;
     }
     if (!m_result) {
-        ImGui::TextDisabled("not predicted yet: Predict (F5) asks %s", wb.State().model.name.c_str());
+        ImGui::TextDisabled("not predicted yet: Predict (F5) asks %s", host.PanelModel().name.c_str());
         return;
     }
     bool good = false;
@@ -489,12 +425,12 @@ void PcfgView::DrawPrediction(Workbench& wb) {
 }
 
 // The tree beside the chips when the canvas is wide enough, above them otherwise.
-void PcfgView::DrawExamples(Workbench& wb) {
+void PcfgView::DrawExamples(ViewHost& host) {
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     float tree_w = 0;
-    if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
+    if (host.Fonts().mono) ImGui::PushFont(host.Fonts().mono);
     for (const std::string& line : m_tree) tree_w = std::max(tree_w, ImGui::CalcTextSize(line.c_str()).x);
-    if (wb.Fonts().mono) ImGui::PopFont();
+    if (host.Fonts().mono) ImGui::PopFont();
     tree_w += 2.0f * ImGui::GetStyle().WindowPadding.x + ImGui::GetStyle().ScrollbarSize;
     tree_w = std::max(tree_w, 110.0f);
     // A deep tree (w = 31) gets a column of at most a third and scrolls.
@@ -502,9 +438,9 @@ void PcfgView::DrawExamples(Workbench& wb) {
     const bool side_by_side = avail.x - column >= 320.0f;
     auto tree = [&] {
         ImGui::TextDisabled("TREE");
-        if (wb.Fonts().mono) ImGui::PushFont(wb.Fonts().mono);
+        if (host.Fonts().mono) ImGui::PushFont(host.Fonts().mono);
         for (const std::string& line : m_tree) ImGui::TextUnformatted(line.c_str());
-        if (wb.Fonts().mono) ImGui::PopFont();
+        if (host.Fonts().mono) ImGui::PopFont();
     };
     if (side_by_side) {
         ImGui::BeginChild("##pcfg_tree", ImVec2(column, 0), false, ImGuiWindowFlags_HorizontalScrollbar);
@@ -584,7 +520,7 @@ bool SeedRow(const char* label, std::uint64_t& value, const char* record) {
 
 }  // namespace
 
-void PcfgView::DrawInspector(Workbench& wb) {
+void PcfgView::DrawInspector(ViewHost& host) {
     const ImGuiTreeNodeFlags open = ImGuiTreeNodeFlags_DefaultOpen;
     if (ImGui::CollapsingHeader("Task", open)) {
         // Edits go to m_edit and reach the task only when they make one.
@@ -626,12 +562,12 @@ void PcfgView::DrawInspector(Workbench& wb) {
         }
         if (!digits) complete_ui::WrappedText(ImGui::GetStyle().Colors[ImGuiCol_TextDisabled], tokens);
     }
-    if (ImGui::CollapsingHeader("Model", open)) DrawModelSettings(wb);
+    if (ImGui::CollapsingHeader("Model", open)) host.DrawModelPanel();
 }
 
 // ---- prompt pane -------------------------------------------------------------------------
 
-void PcfgView::DrawPromptPane(Workbench& wb) {
+void PcfgView::DrawPromptPane(ViewHost& host) {
     Refresh();
     const float width = ImGui::GetContentRegionAvail().x;
     const float height = ImGui::GetContentRegionAvail().y;
@@ -642,7 +578,7 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     widgets::RecordItem("pcfg/copy");
     SameLineIfFits((std::to_string(m_prompt.size()) + " chars").c_str());
     ImGui::BeginChild("##pcfg_prompt_text", ImVec2(0, 0), true);
-    complete_ui::MonoText(wb, m_prompt);
+    complete_ui::MonoText(host, m_prompt);
     widgets::RecordItem("pcfg/prompt");
     ImGui::EndChild();
     ImGui::EndChild();
@@ -660,7 +596,7 @@ void PcfgView::DrawPromptPane(Workbench& wb) {
     const PcfgTaskResult& r = *m_result;
     if (!r.completion.error.empty()) complete_ui::WrappedText(kRed, "model error: " + r.completion.error);
     else if (r.completion.text.empty()) ImGui::TextDisabled("(empty)");
-    else complete_ui::MonoText(wb, r.completion.text);
+    else complete_ui::MonoText(host, r.completion.text);
     bool good = false;
     const std::string verdict = PcfgVerdict(r, &good);
     ImGui::Separator();

@@ -4,43 +4,20 @@
 // chips coloured by symbol with the alphabet's token on them; after Predict, the
 // model's answer against the truth with the wrong positions marked. The prompt pane
 // shows the exact prompt and the completion. The model is the shared one of the
-// inspector's model section (wb.State().model).
+// inspector's model section (host.PanelModel()).
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "app/jobs.h"
+#include "app/jobs/job.h"
 #include "app/view.h"
+#include "app/views/pcfg_choices.h"
 #include "tasks/transform/pcfg.h"
 #include "tasks/transform/pcfg_eval.h"
 
 namespace gpm {
-
-// What the user chooses; everything else is generated from it.
-struct PcfgViewParams {
-    int k = 8;
-    int w = 3;
-    int examples = PcfgTaskOptions{}.examples;
-    std::uint64_t seed = 0;
-    std::string alphabet = "digits";  // a PcfgViewAlphabets() name
-    std::uint64_t random_seed = 0;    // for alphabet "random"
-    bool operator==(const PcfgViewParams&) const = default;
-};
-
-// The alphabet presets the view offers: digits, spaced-digits, letters, paper, random.
-const std::vector<std::string>& PcfgViewAlphabets();
-// How the alphabet menus name a preset: "spaced digits", "paper (offence, Subject, ...)".
-const char* PcfgAlphabetTitle(const std::string& name);
-// "" when the parameters make a task, else why not ("w must be below k ...").
-std::string PcfgParamsProblem(const PcfgViewParams& params);
-// The alphabet spec of ParseAlphabetSpec: "paper", "random:7", ...
-std::string PcfgAlphabetSpec(const PcfgViewParams& params);
-
-// "correct", "2 of 9 wrong", "wrong length: ...", "could not decode: ..."; *good
-// when correct.
-std::string PcfgVerdict(const PcfgTaskResult& result, bool* good);
 
 class PcfgView : public View {
 public:
@@ -49,16 +26,16 @@ public:
     std::string Name() const override { return "pcfg"; }
     std::string Title() const override { return "PCFG sequences"; }
 
-    void DrawNavigator(Workbench& wb) override;
-    void DrawCanvas(Workbench& wb) override;
-    void DrawInspector(Workbench& wb) override;
-    void DrawPromptPane(Workbench& wb) override;
+    void DrawNavigator(ViewHost& host) override;
+    void DrawCanvas(ViewHost& host) override;
+    void DrawInspector(ViewHost& host) override;
+    void DrawPromptPane(ViewHost& host) override;
 
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
-    void OnSceneOpened(Workbench& wb) override;
+    void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
-    void Predict(Workbench& wb) override;
+    void Predict(ViewHost& host) override;
 
     // Shows this task (the sweep view's "Open in PCFG view"); an invalid choice
     // shows its problem in place, like one typed into the inspector.
@@ -82,14 +59,14 @@ private:
     // result that belongs to another prompt.
     void Refresh();
     // Takes a finished server answer if it is for the prompt shown now.
-    void Poll();
+    void Poll(ViewHost& host);
     // Sets the parameters (the inspector's copy follows).
     void Choose(const PcfgViewParams& params);
     // Stops the server request in flight, if any.
     void CancelPrediction();
 
-    void DrawExamples(Workbench& wb);
-    void DrawPrediction(Workbench& wb);
+    void DrawExamples(ViewHost& host);
+    void DrawPrediction(ViewHost& host);
 
     PcfgViewParams m_params;
     PcfgViewParams m_edit;  // what the inspector shows; may be invalid while typed
@@ -105,9 +82,8 @@ private:
 
     std::optional<PcfgTaskResult> m_result;
     std::string m_result_model;
-    JobRunner<PcfgTaskResult> m_job;
+    Job<PcfgTaskResult> m_job;
     std::string m_job_model;
-    std::shared_ptr<Model> m_running_model;
 };
 
 }  // namespace gpm

@@ -1,0 +1,31 @@
+#pragma once
+// A stored sweep (app/sweep/stored_items.h) as the body of a Job: the sweep's cancel
+// flag, progress and results are the job's. `to_result` turns each stored record into
+// what the view's job emits.
+#include <memory>
+#include <utility>
+
+#include "app/jobs/job.h"
+#include "app/sweep/arc_sweep.h"
+#include "app/sweep/stored_items.h"
+
+namespace gpm {
+
+// The chain's outermost model, sharing the chain's lifetime: what a Job keeps alive
+// and cancels.
+inline std::shared_ptr<Model> ChainModel(std::shared_ptr<SweepModelChain> chain) {
+    Model* model = &chain->Get();
+    return std::shared_ptr<Model>(std::move(chain), model);
+}
+
+template <typename Result, typename Run, typename ToResult>
+void RunStoredSweep(typename Job<Result>::Context& job, int concurrency, Run&& run, ToResult&& to_result) {
+    SweepControl control;
+    control.concurrency = concurrency;
+    control.cancel = &job.CancelFlag();
+    control.on_progress = [&job](const SweepProgress& p) { job.SetProgress(p.done, p.total > 0 ? p.total : -1); };
+    control.on_result = [&](const ResultRecord& record) { job.Emit(to_result(record)); };
+    run(control);
+}
+
+}  // namespace gpm
