@@ -20,12 +20,13 @@
 #include "app/version.h"
 #include "tasks/transform/arc_constraint.h"
 #include "tasks/core/error.h"
+#include "tasks/model/builtin_models.h"
 
 namespace gpm {
 
 // ---- names --------------------------------------------------------------------------
 
-bool IsBuiltinModel(const ModelSpec& model) { return model.name.rfind("builtin:", 0) == 0; }
+bool IsBuiltinModel(const ModelSpec& model) { return IsBuiltinModelName(model.name); }
 
 std::string ServerLabel(const ModelSpec& model) {
     if (IsBuiltinModel(model)) return "builtin";

@@ -15,15 +15,16 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "app/commands_pcfg.h"
 #include "app/keys.h"
 #include "app/panels/panels.h"
 #include "app/sweep/arc_sweep.h"
+#include "app/sweep/pcfg_spread_table.h"
 #include "app/views/complete_common.h"
 #include "app/views/pcfg_view.h"
 #include "app/workbench.h"
 #include "tasks/core/error.h"
 #include "tasks/core/number_text.h"
+#include "tasks/model/builtin_models.h"
 #include "tasks/model/builtin_pcfg_search.h"
 #include "widgets/item_registry.h"
 #include "widgets/plot.h"
@@ -971,7 +972,7 @@ void PcfgSweepView::LoadState(JsonFields& f) {
             SceneRun run;
             run.model = r.String("model", "");
             // A scene runs in place as the window opens: a server would hold it up.
-            if (run.model.rfind("builtin:", 0) != 0)
+            if (!IsBuiltinModelName(run.model))
                 throw InputError(r.Path("model") + ": expected a built-in model (builtin:NAME), got \"" + run.model +
                                  "\"; run server models from the window");
             const std::vector<std::string> known = KnownModelNames();

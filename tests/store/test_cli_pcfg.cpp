@@ -6,8 +6,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "app/commands_pcfg.h"
+#include "app/sweep/pcfg_spread_table.h"
 #include "app/sweep/pcfg_sweep.h"
+#include "tasks/core/number_text.h"
 #include "store_test_support.h"
 
 using gpm::test::LineCount;

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/cli_hooks.h"
-#include "app/commands_complete.h"
+#include "app/cli/command_eval_complete.h"
+#include "app/cli/registry.h"
 #include "app/keys.h"
 #include "app/scene.h"
 #include "app/views/complete_loops.h"
@@ -53,12 +53,11 @@ struct CliResult {
     std::string out, err;
 };
 
-// Parses and runs like cli.cpp does with the hooks, capturing stdout and stderr.
+// Parses and runs like cli.cpp does with the registry, capturing stdout and stderr.
 CliResult RunCli(std::vector<std::string> args) {
     CLI::App app{"gpm"};
-    CLI::App* eval = app.add_subcommand("eval", "sweeps");
-    gpm::CliHooks hooks{app, *eval, {}};
-    gpm::AddCompleteCommands(hooks);
+    gpm::CliRegistry cli{app, app.add_subcommand("eval", "sweeps")};
+    gpm::AddEvalCompleteCommands(cli);
     args.insert(args.begin(), "gpm");
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -75,8 +74,7 @@ CliResult RunCli(std::vector<std::string> args) {
     dup2(fileno(err), 2);
     try {
         app.parse(static_cast<int>(argv.size()), argv.data());
-        for (auto& [cmd, run] : hooks.runners)
-            if (*cmd) r.code = run();
+        r.code = cli.Run();
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "gpm: %s\n", e.what());
         r.code = 2;

@@ -1,16 +1,20 @@
 // `gpm gui`: the workbench window. The session (AppState) is restored at start and
 // saved at exit and on Ctrl+S; the window's layout lives in an ImGui ini file beside
 // it, through a settings handler of our own. Snapshots never read either.
+#include "app/cli/command_gui.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <imgui.h>
 #include <imgui_internal.h>
 
 #include "app/arc_source.h"
-#include "app/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/options.h"
 #include "app/scene.h"
 #include "app/ui_host.h"
 #include "app/workbench.h"
@@ -140,6 +144,31 @@ int RunGui(const GuiOptions& o) {
         return kExitFailure;
     }
     return kExitOk;
+}
+
+void AddGuiCommands(CliRegistry& cli) {
+    struct Given {
+        GuiOptions gui;
+        std::string size;  // WxH
+    };
+    auto o = std::make_shared<Given>();
+    // `gpm` alone opens the window too: the root takes the same options.
+    CLI::App* gui = cli.root.add_subcommand("gui", "Open the workbench window (the default)");
+    for (CLI::App* cmd : {&cli.root, gui}) {
+        cmd->add_option("--scene", o->gui.scene, "Open this scene instead of the saved session")->check(CLI::ExistingFile);
+        AddArcDirOption(cmd, o->gui.arc_dir);
+        AddSplitOption(cmd, o->gui.split);
+        cmd->add_flag("--fresh", o->gui.fresh, "Start from defaults, ignoring the saved session");
+        AddAlphabetOption(cmd, o->gui.alphabet);
+        AddSizeOption(cmd, o->size, "Window size");
+    }
+    AddVersionFlag(gui);
+    const auto run = [o] {
+        if (!o->size.empty()) o->gui.size = ParseSize(o->size);
+        return RunGui(o->gui);
+    };
+    cli.OnRun(gui, run);
+    cli.OnRun(&cli.root, run);
 }
 
 }  // namespace gpm

@@ -1,13 +1,10 @@
-// `gpm eval pcfg` (see commands_pcfg.h).
+// `gpm eval pcfg` (see command_eval_pcfg.h).
 //
-// Index: options | reading the options | models | progress line | tables |
-// running a model | RunEvalPcfg | tables over alphabets | AddPcfgCommands
-#include "app/commands_pcfg.h"
-
-#include <unistd.h>
+// Index: options | reading the options | tables | running a model | RunEvalPcfg |
+// AddEvalPcfgCommands
+#include "app/cli/command_eval_pcfg.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,14 +15,20 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/interrupt.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/interrupt.h"
+#include "app/cli/listed_models.h"
+#include "app/cli/open_store.h"
+#include "app/cli/options.h"
+#include "app/cli/progress_line.h"
 #include "app/model_factory.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
+#include "app/sweep/pcfg_spread_table.h"
 #include "app/sweep/pcfg_sweep.h"
 #include "tasks/core/error.h"
 #include "tasks/core/number_text.h"
+#include "tasks/model/builtin_models.h"
 #include "tasks/model/builtin_pcfg_search.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/transform/pcfg_eval.h"
@@ -68,19 +71,6 @@ struct PcfgPlan {
 };
 
 // ---- reading the options ---------------------------------------------------------
-
-// "" when `text` is a seed; CLI11 alone would read "-1" as 2^64 - 1 and saturate
-// larger numbers.
-std::string SeedProblem(const std::string& text) {
-    const std::string problem = "expected a whole number 0..18446744073709551615, got \"" + text + "\"";
-    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return problem;
-    try {
-        (void)std::stoull(text);
-    } catch (const std::out_of_range&) {
-        return problem;
-    }
-    return "";
-}
 
 // The alphabet, refused (InputError naming `option`) when the paper's format
 // cannot carry it; warnings go to stderr, since the run still works.
@@ -137,64 +127,12 @@ PcfgPlan MakePlan(const PcfgCliOptions& o) {
     return plan;
 }
 
-// ---- models ----------------------------------------------------------------------
-
-// Every model's spec, each made once before any task runs so that a bad name stops
-// the command at once.
-std::vector<ModelSpec> ModelSpecs(const PcfgCliOptions& o) {
-    if (o.models.empty()) throw InputError("--model: give at least one model name");
-    std::vector<ModelSpec> specs;
-    for (const std::string& name : o.models) {
-        ModelSpec spec;
-        spec.name = name;
-        spec.base_url = o.base_url;
-        spec.endpoint = o.endpoint;
-        spec.api_key_env = o.api_key_env;
-        std::string error;
-        if (!CreateModel(spec, &error)) throw InputError("--model: " + error);
-        specs.push_back(spec);
-    }
-    return specs;
-}
-
-// ---- progress line ---------------------------------------------------------------
-
-// "\r"-rewritten on a terminal, at most every 100 ms so a fast model is not slowed.
-class Progress {
-public:
-    explicit Progress(bool quiet) : m_on(!quiet && isatty(fileno(stderr))) {}
-    void Show(const std::string& label, int done, int total) {
-        if (!m_on) return;
-        const auto now = std::chrono::steady_clock::now();
-        if (done < total && now - m_last < std::chrono::milliseconds(100)) return;
-        m_last = now;
-        const int width = std::fprintf(stderr, "\r%s: task %d of %d   ", label.c_str(), done, total);
-        m_width = std::max(m_width, width);
-    }
-    void Clear() {
-        if (m_on && m_width > 0) std::fprintf(stderr, "\r%*s\r", m_width, "");
-        m_width = 0;
-    }
-
-private:
-    bool m_on;
-    int m_width = 0;  // of the longest line shown, which Clear overwrites
-    std::chrono::steady_clock::time_point m_last{};
-};
-
 // ---- tables ----------------------------------------------------------------------
 
 std::string Join(const std::vector<int>& values) {
     std::string out;
     for (int v : values) out += (out.empty() ? "" : ",") + std::to_string(v);
     return out;
-}
-
-// Right-aligned in `width` columns; "±" is two bytes but one column.
-std::string Pad(const std::string& text, size_t width) {
-    size_t columns = 0;
-    for (unsigned char c : text) columns += (c & 0xC0) != 0x80;
-    return std::string(columns < width ? width - columns : 0, ' ') + text;
 }
 
 // What happened to the tasks of every alphabet's run, apart from right and wrong.
@@ -309,10 +247,14 @@ bool RunOne(ModelRun& m, const PcfgCliOptions& o, ExperimentStore& store, const 
     SweepControl control;
     control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(spec);
     control.cancel = &InterruptScope::Flag();
-    Progress progress(o.quiet);
+    ProgressLine progress(o.quiet);
     int done = static_cast<int>(m.stored.size());
     const std::string label = spec.name + (plan.spread ? " (" + std::to_string(plan.alphabets.size()) + " alphabets)" : "");
-    control.on_result = [&](const ResultRecord&) { progress.Show(label, ++done, m.run.Total()); };
+    control.on_result = [&](const ResultRecord&) {
+        ++done;
+        progress.Show(label + ": task " + std::to_string(done) + " of " + std::to_string(m.run.Total()),
+                      done >= m.run.Total());
+    };
     std::string status;
     try {
         InterruptScope interrupt("gpm eval pcfg");
@@ -349,13 +291,9 @@ bool RunOne(ModelRun& m, const PcfgCliOptions& o, ExperimentStore& store, const 
 }
 
 int RunEvalPcfg(const PcfgCliOptions& o) {
-    std::unique_ptr<ExperimentStore> store;
-    try {
-        store = std::make_unique<ExperimentStore>(ResolveStorePath(o.store));
-    } catch (const StoreError& e) {
-        std::fprintf(stderr, "gpm eval pcfg: %s\n", e.what());
-        return o.store.empty() ? kExitFailure : kExitBadInput;
-    }
+    OpenedStore opened = OpenStore(o.store, StoreUse::Create, "gpm eval pcfg");
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore* store = opened.store.get();
     try {
         PcfgPlan plan;
         std::vector<ModelSpec> models;
@@ -374,13 +312,13 @@ int RunEvalPcfg(const PcfgCliOptions& o) {
             plan = PlanOf(resumed->run);
         } else {
             plan = MakePlan(o);
-            models = ModelSpecs(o);
+            models = ListedModelSpecs(o.models, o.base_url, o.endpoint, o.api_key_env);
         }
         PrintHeader(plan);
         int code = kExitOk;
         bool first_baseline = true;
         const auto baseline_note = [&](const std::string& name) {
-            if (name.rfind("builtin:", 0) != 0) return;
+            if (!IsBuiltinModelName(name)) return;
             if (name == PcfgSearchModel::kName)
                 std::printf("%s%s is a built-in baseline, not a language model (at most %lld search steps a task).\n",
                             first_baseline ? "\n" : "", name.c_str(), static_cast<long long>(PcfgSearchModel::kSweepSteps));
@@ -419,68 +357,33 @@ int RunEvalPcfg(const PcfgCliOptions& o) {
 
 }  // namespace
 
-// ---- tables over alphabets -------------------------------------------------------
+// ---- AddEvalPcfgCommands ---------------------------------------------------------
 
-
-std::string FormatPcfgSpreadTable(const std::vector<PcfgSummary>& runs, const std::vector<int>& ks,
-                                  const std::vector<int>& ws) {
-    constexpr size_t kWidth = 13;  // "100.0 ± 100.0" at most
-    std::string out = "  k\\w";
-    for (int w : ws) out += Pad(std::to_string(w), kWidth);
-    out += '\n';
-    for (int k : ks) {
-        out += Pad(std::to_string(k), 5);
-        for (int w : ws) {
-            std::vector<double> rates;
-            if (w < k)
-                for (const PcfgSummary& summary : runs) {
-                    const PcfgCellSummary* cell = summary.Find(k, w);
-                    if (cell && cell->tasks > 0) rates.push_back(cell->Accuracy());
-                }
-            out += Pad(FormatMeanSd(rates), kWidth);
-        }
-        out += '\n';
-    }
-    return out;
-}
-
-// ---- AddPcfgCommands -------------------------------------------------------------
-
-void AddPcfgCommands(CliHooks& hooks) {
+void AddEvalPcfgCommands(CliRegistry& cli) {
     auto o = std::make_shared<PcfgCliOptions>();
-    CLI::App* cmd = hooks.eval.add_subcommand("pcfg", "PCFG sequence transformation: the k x w table of solve rates");
+    CLI::App* cmd = cli.eval->add_subcommand("pcfg", "PCFG sequence transformation: the k x w table of solve rates");
     cmd->add_option("--k", o->ks, "Input lengths, comma-separated (table rows)")->capture_default_str();
     cmd->add_option("--w", o->ws, "Operations per program, comma-separated (table columns; cells need w < k)")
         ->capture_default_str();
     cmd->add_option("--runs", o->runs, "Tasks per cell (task i has seed --seed + i)")->capture_default_str();
     cmd->add_option("--examples", o->examples, "In-context examples per task")->capture_default_str();
-    cmd->add_option("--model", o->models, "Model names, comma-separated (builtin:NAME, openai:MODEL)")
-        ->delimiter(',')
-        ->capture_default_str();
-    auto* one = cmd->add_option("--alphabet", o->alphabet, "digits, spaced, letters, paper, random:SEED or an alphabet file")
-                    ->capture_default_str();
+    AddModelListOption(cmd, o->models)->capture_default_str();
+    auto* one = AddAlphabetOption(cmd, o->alphabet)->capture_default_str();
     auto* many = cmd->add_option("--alphabets", o->alphabets,
                                  "random:N: repeat over N random alphabets random:SEED..SEED+N-1, print mean ± sd");
     one->excludes(many);
-    cmd->add_option("--seed", o->seed, "Seed of the first task of each cell and of the first random alphabet")
-        ->capture_default_str()
-        ->check(CLI::Validator([](std::string& value) { return SeedProblem(value); }, "SEED"));
-    cmd->add_option("--temperature", o->temperature, "Sampling temperature")->capture_default_str()->check(CLI::Range(0.0, 2.0));
-    cmd->add_option("--base-url", o->base_url, "Server for openai: models, e.g. http://127.0.0.1:8080/v1");
-    cmd->add_option("--endpoint", o->endpoint, "completions or chat")->capture_default_str()->check(CLI::IsMember({"completions", "chat"}));
-    cmd->add_option("--api-key-env", o->api_key_env, "Variable holding the API key")->capture_default_str();
-    cmd->add_option("--concurrency", o->concurrency, "Requests in flight (default: 1 for built-ins, 8 for servers)")
-        ->check(CLI::Range(1, 256));
-    cmd->add_option("--store", o->store, "Experiment store (default: $GPM_STORE, else $XDG_DATA_HOME/gpm/experiments.sqlite)");
-    cmd->add_option("--resume", o->resume, "Continue PCFG run RUN (or the last one), skipping its stored tasks")
-        ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("expected a run id or last") : std::string(); },
-                               "RUN|last"));
-    cmd->add_flag("--no-cache", o->no_cache, "Neither read nor write the completion cache");
-    cmd->add_flag("--quiet", o->quiet, "No progress line");
-    hooks.runners.emplace_back(cmd, [o, cmd] {
-        o->given.clear();
-        for (const CLI::Option* option : cmd->get_options())
-            if (option->count() > 0 && !option->get_lnames().empty()) o->given.push_back("--" + option->get_lnames().front());
+    AddSeedOption(cmd, o->seed, "Seed of the first task of each cell and of the first random alphabet");
+    AddTemperatureOption(cmd, o->temperature);
+    AddBaseUrlOption(cmd, o->base_url);
+    AddEndpointOption(cmd, o->endpoint);
+    AddApiKeyEnvOption(cmd, o->api_key_env);
+    AddConcurrencyOption(cmd, o->concurrency);
+    AddStoreOption(cmd, o->store);
+    AddResumeOption(cmd, o->resume, "Continue PCFG run RUN (or the last one), skipping its stored tasks");
+    AddNoCacheFlag(cmd, o->no_cache);
+    AddQuietFlag(cmd, o->quiet);
+    cli.OnRun(cmd, [o, cmd] {
+        o->given = GivenOptions(*cmd);
         return RunEvalPcfg(*o);
     });
 }

@@ -7,10 +7,10 @@
 //   gpm eval sweeping --demos 30 [--csv a.csv,b.csv]      (synthetic unless --csv)
 //
 // Bad values give one line on stderr and exit code 2.
-#include "app/cli_hooks.h"
+#include "app/cli/registry.h"
 
 namespace gpm {
 
-void AddCompleteCommands(CliHooks& hooks);
+void AddEvalCompleteCommands(CliRegistry& cli);
 
 }  // namespace gpm

@@ -1,11 +1,16 @@
 // `gpm snapshot` and `gpm tour`: render views offscreen to PNG files.
+#include "app/cli/command_snapshot.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
+#include "app/app_state.h"
 #include "app/arc_source.h"
-#include "app/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/options.h"
 #include "app/scene.h"
 #include "app/snapshot.h"
 #include "app/ui_host.h"
@@ -15,6 +20,15 @@
 
 namespace gpm {
 namespace {
+
+const CLI::Validator kView(
+    [](std::string& value) -> std::string {
+        for (const auto& name : ViewNames())
+            if (value == name) return "";
+        return "unknown view \"" + value + "\" (views: " + ViewNameList() + ")";
+    },
+    "VIEW");
+
 double MsSince(std::chrono::steady_clock::time_point& t) {
     const auto now = std::chrono::steady_clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - t).count();
@@ -121,6 +135,48 @@ int RunTour(const std::string& out_dir, const std::string& arc_dir) {
     std::printf("The tour is in %s (%zu views rendered offscreen)\n", fs::absolute(out_dir).string().c_str(),
                 scenes.size() - static_cast<size_t>(failures));
     return failures ? kExitFailure : kExitOk;
+}
+
+void AddSnapshotCommands(CliRegistry& cli) {
+    struct Given {
+        SnapshotOptions snapshot;
+        std::string size;  // WxH
+        std::string tour_out = "out/tour", tour_arc_dir;
+    };
+    auto o = std::make_shared<Given>();
+    SnapshotOptions& snap = o->snapshot;
+    CLI::App* cmd = cli.root.add_subcommand("snapshot", "Render a view offscreen to a PNG file");
+    AddVersionFlag(cmd);
+    auto* scene = cmd->add_option("--scene", snap.scene, "Scene file to render")->check(CLI::ExistingFile);
+    auto* view = cmd->add_option("--view", snap.view, "View to render: " + ViewNameList())->check(kView);
+    scene->excludes(view);
+    cmd->add_option("--task", snap.task, "Task id to show");
+    cmd->add_option("--test", snap.test_index, "Test input index (0-based)")->check(CLI::Range(0, 100));
+    cmd->add_option("--arc-dir", snap.arc_dir, "ARC task file or folder");
+    AddSplitOption(cmd, snap.split);
+    AddPromptFormatOption(cmd, snap.format);
+    AddAlphabetOption(cmd, snap.alphabet);
+    AddBuiltinModelOption(cmd, snap.model, "Model for --predict");
+    cmd->add_flag("--predict", snap.predict, "Run the model before rendering");
+    cmd->add_flag("--show-truth", snap.show_truth, "Show the expected answer");
+    cmd->add_flag("--timings", snap.timings, "Print how long each phase took");
+    cmd->add_option("--frames", snap.frames, "Frames to draw before the capture")->check(CLI::Range(1, 100));
+    cmd->add_option("--out", snap.out, "PNG file to write")->required();
+    AddSizeOption(cmd, o->size, "Image size (default: the scene's window, else 1280x800)");
+    cli.OnRun(cmd, [o] {
+        if (o->snapshot.scene.empty() && o->snapshot.view.empty()) {
+            std::fprintf(stderr, "gpm snapshot: give --scene FILE or --view NAME\n");
+            return kExitBadInput;
+        }
+        if (!o->size.empty()) o->snapshot.size = ParseSize(o->size);
+        return RunSnapshot(o->snapshot);
+    });
+
+    CLI::App* tour = cli.root.add_subcommand("tour", "Render every demo scene to PNG files");
+    AddVersionFlag(tour);
+    tour->add_option("--out", o->tour_out, "Folder for the PNG files")->capture_default_str();
+    tour->add_option("--arc-dir", o->tour_arc_dir, "ARC tasks for the scenes (default: the demo tasks)");
+    cli.OnRun(tour, [o] { return RunTour(o->tour_out, o->tour_arc_dir); });
 }
 
 }  // namespace gpm

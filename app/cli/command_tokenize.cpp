@@ -1,5 +1,5 @@
 // `gpm tokenize` and `gpm stats arc`.
-#include "app/commands_tokenize.h"
+#include "app/cli/command_tokenize.h"
 
 #include <cstdio>
 #include <fstream>
@@ -9,13 +9,12 @@
 #include <sstream>
 
 #include "app/arc_source.h"
-#include "app/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/options.h"
 #include "app/tokenizer_source.h"
-#include "app/version.h"
 #include "tasks/core/error.h"
 #include "tasks/core/number_text.h"
 #include "tasks/core/utf8.h"
-#include "tasks/prompt/grid_format.h"
 #include "tasks/prompt/merge_check.h"
 #include "tasks/prompt/merge_check_prompt.h"
 #include "tasks/prompt/tokenizer_stats.h"
@@ -67,18 +66,6 @@ std::shared_ptr<const Tokenizer> ChooseTokenizer(const std::string& file, const 
     if (!tokenizer) std::fprintf(stderr, "gpm %s: %s\n", command, error.c_str());
     return tokenizer;
 }
-
-const CLI::Validator kFormat(
-    [](std::string& value) -> std::string {
-        return FindGridFormat(value) ? "" : "expected one of " + GridFormatNames() + ", got \"" + value + "\"";
-    },
-    "FORMAT");
-
-const CLI::Validator kSplit(
-    [](std::string& value) -> std::string {
-        return ParseArcSplit(value) ? "" : "expected training, evaluation or all, got \"" + value + "\"";
-    },
-    "training|evaluation|all");
 
 }  // namespace
 
@@ -168,12 +155,10 @@ int RunStatsArc(const StatsArcOptions& o) {
     return kExitOk;
 }
 
-void AddTokenizeCommands(CliHooks& hooks) {
-    const std::string version = std::string("gpm ") + ProgramVersion();
-
+void AddTokenizeCommands(CliRegistry& cli) {
     auto tok = std::make_shared<TokenizeOptions>();
-    CLI::App* tokenize = hooks.root.add_subcommand("tokenize", "Show the tokens of a text under a BPE encoding");
-    tokenize->set_version_flag("--version", version);
+    CLI::App* tokenize = cli.root.add_subcommand("tokenize", "Show the tokens of a text under a BPE encoding");
+    AddVersionFlag(tokenize);
     auto* enc = tokenize->add_option("--encoding", tok->encoding,
                                      "Encoding name: r50k_base, p50k_base (default), p50k_edit, cl100k_base, o200k_base");
     auto* file = tokenize->add_option("--tokenizer", tok->tokenizer,
@@ -185,23 +170,23 @@ void AddTokenizeCommands(CliHooks& hooks) {
     text->excludes(input);
     tokenize->add_flag("--count", tok->count, "Print only the number of tokens");
     tokenize->add_flag("--special", tok->special, "Read special tokens such as <|endoftext|> in the text as themselves");
-    hooks.runners.emplace_back(tokenize, [tok] { return RunTokenize(*tok); });
+    cli.OnRun(tokenize, [tok] { return RunTokenize(*tok); });
 
     auto st = std::make_shared<StatsArcOptions>();
-    CLI::App* stats = hooks.root.add_subcommand("stats", "Statistics of the prompts a benchmark builds");
-    stats->set_version_flag("--version", version);
+    CLI::App* stats = cli.root.add_subcommand("stats", "Statistics of the prompts a benchmark builds");
+    AddVersionFlag(stats);
     stats->require_subcommand(1);
     CLI::App* arc = stats->add_subcommand("arc", "Tokens per ARC task prompt and how many fit a context length");
-    arc->set_version_flag("--version", version);
-    arc->add_option("--arc-dir", st->arc_dir, "ARC task file or folder (default: $GPM_ARC_DIR, else the demo tasks)");
-    arc->add_option("--split", st->split, "training, evaluation or all")->capture_default_str()->check(kSplit);
-    arc->add_option("--format", st->format, "Prompt format")->capture_default_str()->check(kFormat);
+    AddVersionFlag(arc);
+    AddArcDirOption(arc, st->arc_dir);
+    AddSplitOption(arc, st->split)->capture_default_str();
+    AddPromptFormatOption(arc, st->format)->capture_default_str();
     auto* arc_enc = arc->add_option("--encoding", st->encoding, "Encoding name (default p50k_base, text-davinci-003's)");
     auto* arc_file = arc->add_option("--tokenizer", st->tokenizer, "Tokenizer file")->check(CLI::ExistingFile);
     arc_enc->excludes(arc_file);
     arc->add_option("--context", st->context, "Context length in tokens")->capture_default_str()->check(CLI::Range(1, 1 << 24));
     arc->add_option("--reserve", st->reserve, "Tokens left for the answer")->capture_default_str()->check(CLI::Range(0, 1 << 24));
-    hooks.runners.emplace_back(arc, [st] { return RunStatsArc(*st); });
+    cli.OnRun(arc, [st] { return RunStatsArc(*st); });
 }
 
 }  // namespace gpm

@@ -1,12 +1,16 @@
-// `gpm runs list` and `gpm runs export`: what the experiment store holds.
+// `gpm runs list | export | delete`: what the experiment store holds.
+#include "app/cli/command_runs.h"
+
 #include <cstdio>
-#include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "app/atomic_file.h"
-#include "app/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/open_store.h"
+#include "app/cli/options.h"
 #include "app/store/experiment_store.h"
 
 namespace gpm {
@@ -81,14 +85,12 @@ std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, ordered_
 }  // namespace
 
 int RunRunsList(const RunsOptions& o) {
+    const OpenedStore opened = OpenStore(o.store, StoreUse::ExistingOrNone, "gpm runs list");
+    if (opened.missing) std::printf("no runs: %s does not exist yet\n", opened.path.c_str());
+    if (!opened.store) return opened.exit_code;
+    const std::string& path = opened.path;
     try {
-        const std::string path = ResolveStorePath(o.store);
-        if (!std::filesystem::exists(path)) {
-            std::printf("no runs: %s does not exist yet\n", path.c_str());
-            return kExitOk;
-        }
-        ExperimentStore store(path);
-        const std::vector<RunListing> runs = store.ListRuns(o.limit);
+        const std::vector<RunListing> runs = opened.store->ListRuns(o.limit);
         if (runs.empty()) {
             std::printf("no runs in %s\n", path.c_str());
             return kExitOk;
@@ -115,13 +117,11 @@ int RunRunsExport(const RunsOptions& o) {
     }
     std::string text;
     size_t count = 0;
+    const OpenedStore opened = OpenStore(o.store, StoreUse::Existing, "gpm runs export");
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore& store = *opened.store;
+    const std::string& path = opened.path;
     try {
-        const std::string path = ResolveStorePath(o.store);
-        if (!std::filesystem::exists(path)) {
-            std::fprintf(stderr, "gpm runs export: no experiment store at %s\n", path.c_str());
-            return kExitBadInput;
-        }
-        ExperimentStore store(path);
         const std::optional<RunRecord> run = store.FindRun(o.run);
         if (!run) {
             std::fprintf(stderr, "gpm runs export: %s\n",
@@ -173,13 +173,11 @@ int RunRunsDelete(const RunsOptions& o) {
         std::fprintf(stderr, "gpm runs delete: give the run's id (gpm runs list shows them); delete does not take last\n");
         return kExitBadInput;
     }
+    const OpenedStore opened = OpenStore(o.store, StoreUse::Existing, "gpm runs delete");
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore& store = *opened.store;
+    const std::string& path = opened.path;
     try {
-        const std::string path = ResolveStorePath(o.store);
-        if (!std::filesystem::exists(path)) {
-            std::fprintf(stderr, "gpm runs delete: no experiment store at %s\n", path.c_str());
-            return kExitBadInput;
-        }
-        ExperimentStore store(path);
         const std::optional<RunRecord> run = store.FindRun(o.run);
         if (!run) {
             std::fprintf(stderr, "gpm runs delete: no run \"%s\" in %s\n", o.run.c_str(), path.c_str());
@@ -194,6 +192,30 @@ int RunRunsDelete(const RunsOptions& o) {
         std::fprintf(stderr, "gpm runs delete: %s\n", e.what());
         return kExitFailure;
     }
+}
+
+void AddRunsCommands(CliRegistry& cli) {
+    auto o = std::make_shared<RunsOptions>();
+    CLI::App* runs = cli.root.add_subcommand("runs", "List, export and delete the runs in the experiment store");
+    AddVersionFlag(runs);
+    runs->require_subcommand(1);
+
+    CLI::App* list = runs->add_subcommand("list", "One line per run, newest first");
+    AddStoreOption(list, o->store);
+    list->add_option("--limit", o->limit, "Only the newest N runs")->check(CLI::Range(1, 1000000));
+    cli.OnRun(list, [o] { return RunRunsList(*o); });
+
+    CLI::App* exporter = runs->add_subcommand("export", "Every stored item of a run, as JSONL or CSV");
+    AddRunArgument(exporter, o->run, "Run id, or last");
+    exporter->add_option("--format", o->format, "jsonl or csv")->capture_default_str()->check(CLI::IsMember({"jsonl", "csv"}));
+    exporter->add_option("--out", o->out, "File to write (default: standard output)");
+    AddStoreOption(exporter, o->store);
+    cli.OnRun(exporter, [o] { return RunRunsExport(*o); });
+
+    CLI::App* remove = runs->add_subcommand("delete", "Remove a run and its results (the cache keeps its answers)");
+    AddRunArgument(remove, o->run, "Run id");
+    AddStoreOption(remove, o->store);
+    cli.OnRun(remove, [o] { return RunRunsDelete(*o); });
 }
 
 }  // namespace gpm

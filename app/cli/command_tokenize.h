@@ -12,11 +12,11 @@
 //       prompts fit in N tokens with R left for the answer.
 #include <string>
 
-#include "app/cli_hooks.h"
+#include "app/cli/registry.h"
 
 namespace gpm {
 
-void AddTokenizeCommands(CliHooks& hooks);
+void AddTokenizeCommands(CliRegistry& cli);
 
 struct TokenizeOptions {
     std::string encoding;   // "" = p50k_base unless a file is given

@@ -1,10 +1,8 @@
-// `gpm eval sinusoid | loops | sweeping` (see commands_complete.h).
+// `gpm eval sinusoid | loops | sweeping` (see command_eval_complete.h).
 //
 // Index: options | settings and models from options | the table printed |
-// sinusoid | loops | sweeping | AddCompleteCommands
-#include "app/commands_complete.h"
-
-#include <unistd.h>
+// sinusoid | loops | sweeping | AddEvalCompleteCommands
+#include "app/cli/command_eval_complete.h"
 
 #include <cmath>
 #include <cstdio>
@@ -13,7 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/listed_models.h"
+#include "app/cli/options.h"
+#include "app/cli/progress_line.h"
 #include "app/model_factory.h"
 #include "tasks/complete/series_tasks.h"
 #include "tasks/core/error.h"
@@ -55,21 +56,19 @@ struct SweepingOptions {
 
 void AddCommon(CLI::App* cmd, CommonOptions& o, int default_trials) {
     o.trials = default_trials;
-    cmd->add_option("--model", o.models, "Model names, comma-separated (builtin:NAME, openai:MODEL)")
-        ->delimiter(',')
-        ->capture_default_str();
+    AddModelListOption(cmd, o.models)->capture_default_str();
     cmd->add_option("--trials", o.trials, "Samples per prompt")->capture_default_str()->check(CLI::Range(1, 1000));
-    cmd->add_option("--seed", o.seed, "Seed of the first trial (trial i uses seed + i)")->capture_default_str();
-    cmd->add_option("--temperature", o.temperature, "Sampling temperature")->capture_default_str()->check(CLI::Range(0.0, 2.0));
+    AddSeedOption(cmd, o.seed, "Seed of the first trial (trial i uses seed + i)");
+    AddTemperatureOption(cmd, o.temperature);
     cmd->add_option("--separator", o.separator, "Between steps (\\n for a newline)")->capture_default_str();
     cmd->add_flag("--spaced-digits", o.spaced_digits, "LLMTime style: 123 written \"1 2 3\"");
     cmd->add_option("--fill", o.fill, "Malformed or missing steps: repeat the last value, leave a NaN gap, or cut")
         ->capture_default_str()
         ->check(CLI::IsMember({"repeat", "nan", "cut"}));
     cmd->add_option("--band", o.band, "Sakoe-Chiba band of DTW in steps (-1 = none)")->capture_default_str()->check(CLI::Range(-1, 1000000));
-    cmd->add_option("--base-url", o.base_url, "Server for openai: models, e.g. http://127.0.0.1:8080/v1");
-    cmd->add_option("--endpoint", o.endpoint, "completions or chat")->capture_default_str()->check(CLI::IsMember({"completions", "chat"}));
-    cmd->add_option("--api-key-env", o.api_key_env, "Variable holding the API key")->capture_default_str();
+    AddBaseUrlOption(cmd, o.base_url);
+    AddEndpointOption(cmd, o.endpoint);
+    AddApiKeyEnvOption(cmd, o.api_key_env);
 }
 
 // Settings from the common options; throws InputError naming the option.
@@ -106,18 +105,8 @@ CompletionSettings Settings(const CommonOptions& o, int dims) {
 // Every model, created before any trial runs so a bad name stops the command at once.
 std::vector<std::unique_ptr<Model>> Models(const CommonOptions& o) {
     std::vector<std::unique_ptr<Model>> models;
-    if (o.models.empty()) throw InputError("--model: give at least one model name");
-    for (const std::string& name : o.models) {
-        ModelSpec spec;
-        spec.name = name;
-        spec.base_url = o.base_url;
-        spec.endpoint = o.endpoint;
-        spec.api_key_env = o.api_key_env;
-        std::string error;
-        auto model = CreateModel(spec, &error);
-        if (!model) throw InputError("--model: " + error);
-        models.push_back(std::move(model));
-    }
+    for (const ModelSpec& spec : ListedModelSpecs(o.models, o.base_url, o.endpoint, o.api_key_env))
+        models.push_back(CreateModelOrThrow(spec));
     return models;
 }
 
@@ -151,12 +140,13 @@ void PrintRow(const std::string& model, const std::string& setting, const TrialS
 // Runs every trial of every task for one model; a progress line on a terminal.
 std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& model, const CompletionSettings& s) {
     std::vector<TrialResult> all;
-    const bool tty = isatty(fileno(stderr));
+    ProgressLine progress(false);
     for (size_t i = 0; i < tasks.size(); ++i) {
         for (TrialResult& t : RunTrials(tasks[i], model, s)) all.push_back(std::move(t));
-        if (tty) std::fprintf(stderr, "\r%s: %zu of %zu prompts", model.Name().c_str(), i + 1, tasks.size());
+        progress.Show(model.Name() + ": " + std::to_string(i + 1) + " of " + std::to_string(tasks.size()) + " prompts",
+                      i + 1 == tasks.size());
     }
-    if (tty) std::fprintf(stderr, "\r%60s\r", "");
+    progress.Clear();
     return all;
 }
 
@@ -302,9 +292,9 @@ int RunSweeping(const SweepingOptions& o) {
 
 }  // namespace
 
-void AddCompleteCommands(CliHooks& hooks) {
+void AddEvalCompleteCommands(CliRegistry& cli) {
     auto sinusoid = std::make_shared<SinusoidOptions>();
-    CLI::App* s = hooks.eval.add_subcommand("sinusoid", "Sequence completion of sinusoids (DTW per model and setting)");
+    CLI::App* s = cli.eval->add_subcommand("sinusoid", "Sequence completion of sinusoids (DTW per model and setting)");
     AddCommon(s, sinusoid->common, 11);
     s->add_option("--family", sinusoid->families, "sin = a·sin(bx), xsin = a·x·sin(bx), decay = a/2^x·sin(bx); comma-separated")
         ->delimiter(',')
@@ -318,19 +308,19 @@ void AddCompleteCommands(CliHooks& hooks) {
     s->add_option("--b", sinusoid->b, "Angular frequency (one period = 2π/b in x)")->capture_default_str();
     s->add_option("--step", sinusoid->step, "x between samples")->capture_default_str()->check(CLI::PositiveNumber);
     s->add_option("--horizon", sinusoid->horizon, "Periods to predict")->capture_default_str()->check(CLI::PositiveNumber);
-    hooks.runners.emplace_back(s, [sinusoid] { return RunSinusoid(*sinusoid); });
+    cli.OnRun(s, [sinusoid] { return RunSinusoid(*sinusoid); });
 
     auto loops = std::make_shared<LoopsOptions>();
-    CLI::App* l = hooks.eval.add_subcommand("loops", "Whiteboard loops: draw the third loop from two (DTW)");
+    CLI::App* l = cli.eval->add_subcommand("loops", "Whiteboard loops: draw the third loop from two (DTW)");
     AddCommon(l, loops->common, 3);
     l->add_option("--style", loops->styles, "narrow, medium, wide; comma-separated")
         ->delimiter(',')
         ->capture_default_str()
         ->check(CLI::IsMember({"narrow", "medium", "wide"}));
-    hooks.runners.emplace_back(l, [loops] { return RunLoops(*loops); });
+    cli.OnRun(l, [loops] { return RunLoops(*loops); });
 
     auto sweeping = std::make_shared<SweepingOptions>();
-    CLI::App* w = hooks.eval.add_subcommand("sweeping", "Table sweeping (SYNTHETIC demonstrations unless --csv): DTW");
+    CLI::App* w = cli.eval->add_subcommand("sweeping", "Table sweeping (SYNTHETIC demonstrations unless --csv): DTW");
     AddCommon(w, sweeping->common, 1);
     w->add_option("--demos", sweeping->demos, "Synthetic demonstrations")->capture_default_str()->check(CLI::Range(1, 1000));
     w->add_option("--csv", sweeping->csv, "Recorded demonstrations instead: CSV files, one pose (x,y,z,qx,qy,qz,qw) a row")
@@ -338,7 +328,7 @@ void AddCompleteCommands(CliHooks& hooks) {
         ->check(CLI::ExistingFile);
     w->add_option("--noise", sweeping->noise, "Noise of the synthetic poses (m)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     w->add_option("--rate", sweeping->rate, "Poses per second")->capture_default_str()->check(CLI::Range(0.001, 1000.0));
-    hooks.runners.emplace_back(w, [sweeping] { return RunSweeping(*sweeping); });
+    cli.OnRun(w, [sweeping] { return RunSweeping(*sweeping); });
 }
 
 }  // namespace gpm

@@ -16,21 +16,10 @@
 // lists it, `gpm runs export` writes it, greedy answers asked again come from the
 // completion cache, and Ctrl+C stops cleanly (exit 130) with a run that
 // `--resume ID|last` finishes. Servers get --concurrency requests at once.
-#include <string>
-#include <vector>
-
-#include "app/cli_hooks.h"
-#include "tasks/core/number_text.h"  // FormatMeanSd
-#include "tasks/transform/pcfg_eval.h"
+#include "app/cli/registry.h"
 
 namespace gpm {
 
-void AddPcfgCommands(CliHooks& hooks);
-
-// The paper's layout (FormatPcfgTable's) with "mean ± sd" of the cell's solve rate
-// over `runs` (one summary per alphabet) in every cell; "-" where w >= k or no run
-// has tasks in the cell.
-std::string FormatPcfgSpreadTable(const std::vector<PcfgSummary>& runs, const std::vector<int>& ks,
-                                  const std::vector<int>& ws);
+void AddEvalPcfgCommands(CliRegistry& cli);
 
 }  // namespace gpm

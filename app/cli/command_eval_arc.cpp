@@ -4,7 +4,7 @@
 // in flight finish and are stored, the run is marked cancelled, exit code 130.
 //
 // stdout: "run: ID" first, then the table, then where the results are.
-#include <unistd.h>
+#include "app/cli/command_eval_arc.h"
 
 #include <algorithm>
 #include <atomic>
@@ -16,8 +16,11 @@
 #include <type_traits>
 
 #include "app/atomic_file.h"
-#include "app/commands.h"
-#include "app/interrupt.h"
+#include "app/cli/exit_codes.h"
+#include "app/cli/interrupt.h"
+#include "app/cli/open_store.h"
+#include "app/cli/options.h"
+#include "app/cli/progress_line.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/sweep/context_budget.h"
@@ -93,32 +96,14 @@ std::string ResumeConflict(const EvalArcOptions& o, const ArcSweep& sweep) {
     return conflict;
 }
 
-class ProgressLine {
-public:
-    explicit ProgressLine(bool quiet) : m_quiet(quiet), m_tty(isatty(fileno(stderr))) {}
-
-    void Report(const SweepProgress& p) {
-        if (m_quiet) return;
-        const auto now = std::chrono::steady_clock::now();
-        if (now - m_last < std::chrono::milliseconds(m_tty ? 100 : 5000)) return;
-        m_last = now;
-        const double elapsed = std::chrono::duration<double>(now - m_start).count();
-        const double pct = p.total ? 100.0 * p.done / p.total : 100.0;
-        std::fprintf(stderr, "%s[%d/%d] %3.0f%%  solved %d  cached %d  errors %d  %.1f s%s", m_tty ? "\r" : "", p.done,
-                     p.total, pct, p.solved, p.cached, p.errors, elapsed, m_tty ? "" : "\n");
-        m_shown = true;
-    }
-    void Clear() {
-        if (!m_quiet && m_tty && m_shown) std::fprintf(stderr, "\r%75s\r", "");
-    }
-
-private:
-    bool m_quiet;
-    bool m_tty;
-    bool m_shown = false;
-    const std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
-    std::chrono::steady_clock::time_point m_last = m_start;
-};
+// "[12/800]   2%  solved 1  cached 0  errors 0  3.1 s"
+std::string ProgressText(const SweepProgress& p, double seconds) {
+    char line[160];
+    const double pct = p.total ? 100.0 * p.done / p.total : 100.0;
+    std::snprintf(line, sizeof line, "[%d/%d] %3.0f%%  solved %d  cached %d  errors %d  %.1f s", p.done, p.total, pct,
+                  p.solved, p.cached, p.errors, seconds);
+    return line;
+}
 
 // The spec of a new run from the options, with the alphabet `alphabet_spec`; throws
 // InputError for a refused alphabet or a model that cannot be made (before a run is
@@ -183,8 +168,8 @@ int RunPlannedSweep(const EvalArcOptions& o, ExperimentStore& store_ref, ArcSwee
     SweepControl control;
     control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(model_spec);
     control.cancel = &InterruptScope::Flag();
-    ProgressLine progress(o.quiet);
-    control.on_progress = [&](const SweepProgress& p) { progress.Report(p); };
+    ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
+    control.on_progress = [&](const SweepProgress& p) { progress.Show(ProgressText(p, progress.Seconds())); };
 
     const auto start = std::chrono::steady_clock::now();
     ArcSweepOutcome outcome;
@@ -319,13 +304,9 @@ int RunOverAlphabets(const EvalArcOptions& o, ExperimentStore& store) {
 }  // namespace
 
 int RunEvalArc(const EvalArcOptions& o) {
-    std::unique_ptr<ExperimentStore> store;
-    try {
-        store = std::make_unique<ExperimentStore>(ResolveStorePath(o.store));
-    } catch (const StoreError& e) {
-        std::fprintf(stderr, "gpm eval arc: %s\n", e.what());
-        return o.store.empty() ? kExitFailure : kExitBadInput;
-    }
+    OpenedStore opened = OpenStore(o.store, StoreUse::Create, "gpm eval arc");
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore* store = opened.store.get();
     if (!o.alphabets.empty()) return RunOverAlphabets(o, *store);
 
     ArcSweep sweep;
@@ -344,6 +325,55 @@ int RunEvalArc(const EvalArcOptions& o) {
         return kExitFailure;
     }
     return RunPlannedSweep(o, *store, sweep, DefaultOut(o), nullptr);
+}
+
+void AddEvalArcCommands(CliRegistry& cli) {
+    auto o = std::make_shared<EvalArcOptions>();
+    CLI::App* cmd = cli.eval->add_subcommand("arc", "Evaluate a model on ARC tasks");
+    AddVersionFlag(cmd);
+    AddArcDirOption(cmd, o->arc_dir);
+    AddSplitOption(cmd, o->split)->capture_default_str();
+    AddModelOption(cmd, o->model)->capture_default_str();
+    AddPromptFormatOption(cmd, o->format)->capture_default_str();
+    auto* alphabet = AddAlphabetOption(cmd, o->alphabet)->capture_default_str();
+    cmd->add_option("--alphabets", o->alphabets,
+                    "random:N: one run per random alphabet random:SEED..SEED+N-1, then mean ± sd per split")
+        ->excludes(alphabet);
+    cmd->add_option("--out", o->out, "Per-task results as JSONL (default: eval-arc-SPLIT.jsonl)");
+    AddTemperatureOption(cmd, o->temperature);
+    cmd->add_option("--top-p", o->top_p, "Nucleus sampling mass")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--max-tokens", o->max_tokens, "Answer length limit (default: enough for a 30x30 grid)")
+        ->check(CLI::Range(1, 1000000));
+    cmd->add_option("--samples", o->samples, "Completions per test input (the first is scored)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 128));
+    AddSeedOption(cmd, o->seed, "Seed for sampling models");
+    cmd->add_option("--limit", o->limit, "Evaluate only the first N tasks")->check(CLI::Range(1, 1000000));
+    AddBaseUrlOption(cmd, o->base_url);
+    AddApiKeyEnvOption(cmd, o->api_key_env);
+    AddEndpointOption(cmd, o->endpoint);
+    AddConcurrencyOption(cmd, o->concurrency);
+    AddResumeOption(cmd, o->resume, "Continue run RUN (or the last one), skipping its stored items");
+    AddNoCacheFlag(cmd, o->no_cache);
+    cmd->add_flag("--constrain", o->constrain,
+                  "Ask the server to answer only with a well-formed grid (a regex; vLLM; others say if they cannot)");
+    cmd->add_option("--logprobs", o->logprobs, "Top-k logprobs per answer token to ask for and store")
+        ->check(CLI::Range(0, 20));
+    cmd->add_option("--context", o->context,
+                    "Context length: prompts leaving fewer than --reserve tokens are reported as over context, not sent")
+        ->check(CLI::Range(1, 100000000));
+    cmd->add_option("--reserve", o->reserve, "Tokens left for the answer under --context")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100000000));
+    cmd->add_option("--encoding", o->encoding, "Encoding that counts tokens for --context")->capture_default_str();
+    cmd->add_option("--tokenizer", o->tokenizer, "Tokenizer file that counts tokens for --context")
+        ->check(CLI::ExistingFile);
+    AddStoreOption(cmd, o->store);
+    AddQuietFlag(cmd, o->quiet);
+    cli.OnRun(cmd, [o, cmd] {
+        o->given = GivenOptions(*cmd);
+        return RunEvalArc(*o);
+    });
 }
 
 }  // namespace gpm

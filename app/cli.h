@@ -1,9 +1,0 @@
-#pragma once
-// The `gpm` command line: gui (default), snapshot, tour, eval arc. Exit codes:
-// 0 success, 1 a failure at run time (e.g. no OpenGL), 2 bad input (a one-line
-// message naming the option, file or field).
-namespace gpm {
-
-int RunCli(int argc, char** argv);
-
-}  // namespace gpm
