@@ -12,7 +12,6 @@
 
 #include <imgui.h>
 
-#include "app/panels/panels.h"
 #include "app/views/complete_common.h"
 #include "app/view_host.h"
 #include "tasks/core/error.h"
