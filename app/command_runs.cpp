@@ -8,6 +8,7 @@
 #include "app/atomic_file.h"
 #include "app/commands.h"
 #include "app/store/experiment_store.h"
+#include "app/sweep/improve_run.h"
 
 namespace gpm {
 namespace {
@@ -76,6 +77,17 @@ std::string CsvValue(const ordered_json& value) {
     return value.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
 }
 
+// The family's own columns: improve runs have no "solved" (an episode has a return,
+// not an answer) and say what they were after the status.
+struct FamilyCells {
+    std::string solved;
+    std::string note;
+};
+FamilyCells FamilyColumns(const RunRecord& run, const RunStats& stats) {
+    if (run.family == kImproveFamily) return {"-", "  " + ImproveRunListNote(run)};
+    return {std::to_string(stats.solved), ""};
+}
+
 std::string Dump(const ordered_json& j) { return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace); }
 
 }  // namespace
@@ -93,13 +105,14 @@ int RunRunsList(const RunsOptions& o) {
             std::printf("no runs in %s\n", path.c_str());
             return kExitOk;
         }
-        std::printf("%-22s %-16s  %-6s %-24s %-10s %11s  %7s  %s\n", "id", "date (UTC)", "family", "model", "split",
+        std::printf("%-22s %-16s  %-7s %-24s %-10s %11s  %7s  %s\n", "id", "date (UTC)", "family", "model", "split",
                     "done/total", "solved", "status");
         for (const auto& [run, stats] : runs) {
             const std::string done = std::to_string(stats.done) + "/" + std::to_string(run.item_count);
-            std::printf("%-22s %-16s  %-6s %-24s %-10s %11s  %7d  %s\n", run.id.c_str(),
+            const FamilyCells cells = FamilyColumns(run, stats);
+            std::printf("%-22s %-16s  %-7s %-24s %-10s %11s  %7s  %s%s\n", run.id.c_str(),
                         ShortDate(run.created_at).c_str(), run.family.c_str(), run.model.c_str(), run.split.c_str(),
-                        done.c_str(), stats.solved, run.status.c_str());
+                        done.c_str(), cells.solved.c_str(), run.status.c_str(), cells.note.c_str());
         }
         return kExitOk;
     } catch (const StoreError& e) {
