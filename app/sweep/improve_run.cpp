@@ -619,7 +619,7 @@ std::string FormatImproveSummary(const ImproveRunSummary& s) {
                       BufferOrderName(spec.ordering) + (spec.reward_labels ? ", labels" : ", no labels") +
                       ", budget " + std::to_string(spec.token_budget) + " tokens (" +
                       (spec.tokenizer.empty() ? std::string("estimate") : spec.tokenizer) + ")\n";
-    const size_t w = 13;
+    const size_t w = 15;
     const auto row = [&](const std::string& a, const std::string& b, const std::string& c, const std::string& d,
                          const std::string& e, const std::string& f) {
         out += PadLeft(a, 5) + PadLeft(b, w) + PadLeft(c, w) + PadLeft(d, w) + PadLeft(e, w) + PadLeft(f, 11) + "\n";

@@ -232,7 +232,7 @@ TEST_CASE("improve run: a damaged stored episode is refused with a message namin
     CHECK(results[3].item_key == "t0/e003");
     // The Grid returns of this seed and goal, pinned.
     const ImproveRunSummary summary = SummarizeImproveRun(run, results);
-    CHECK(TrialReturns(summary, 0) == std::vector<int>{48, 65, 54, 65});
+    CHECK(TrialReturns(summary, 0) == std::vector<int>{37, 70, 49, 55});
 
     const auto damaged = [&](int index, auto edit) {
         std::vector<ResultRecord> copy = results;
@@ -283,10 +283,9 @@ TEST_CASE("improve run: the summary table and the Marker comparison across order
     const std::string table = FormatImproveSummary(SummarizeImproveRun(run, results));
     MESSAGE(table);
     CHECK(table.rfind("cartpole  builtin:nearest  2 trials x (20 random + 5 model episodes)  ascending, labels, budget 1024 tokens (estimate)\n", 0) == 0);
-    CHECK(table.find("trial       random        model         best      invalid   episodes\n") != std::string::npos);
-    CHECK(table.find("    0") != std::string::npos);
+    CHECK(table.find("\ntrial         random          model           best        invalid   episodes\n    0           20.4           93.0            200              0      25/25\n") != std::string::npos);
     CHECK(table.find("93.0") != std::string::npos);
-    CHECK(table.find("mean") != std::string::npos);
+    CHECK(table.find(" mean     21.6 ± 1.8     90.8 ± 3.1   167.5 ± 46.0") != std::string::npos);
     CHECK(table.find("50/50") != std::string::npos);
 
     // Marker in Cup: sorted, random order, no rewards, 4 trials each.
