@@ -95,10 +95,12 @@ bool DrawCartPole(const char* id, const CartPoleView& view, ImVec2 size, const C
     if (options.caption) {
         char text[96];
         const double degrees = view.theta * 180.0 / 3.14159265358979323846;
-        if (view.step >= 0)
-            std::snprintf(text, sizeof text, "step %d   x %+.2f m   angle %+.1f\xC2\xB0", view.step, view.x, degrees);
-        else
+        // The longest caption that fits: with the step, without it, then bare numbers.
+        std::snprintf(text, sizeof text, "step %d   x %+.2f m   angle %+.1f\xC2\xB0", view.step, view.x, degrees);
+        if (view.step < 0 || ImGui::CalcTextSize(text).x > size.x - 4.0f)
             std::snprintf(text, sizeof text, "x %+.2f m   angle %+.1f\xC2\xB0", view.x, degrees);
+        if (ImGui::CalcTextSize(text).x > size.x - 4.0f)
+            std::snprintf(text, sizeof text, "%+.2f m  %+.1f\xC2\xB0", view.x, degrees);
         const ImVec2 ts = ImGui::CalcTextSize(text);
         draw->AddText(ImVec2(origin.x + std::max(2.0f, (size.x - ts.x) * 0.5f), origin.y + size.y - caption_h), kDim, text);
     }

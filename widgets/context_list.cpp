@@ -78,9 +78,9 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
     const ImGuiStyle& style = ImGui::GetStyle();
     const float line = ImGui::GetTextLineHeight();
     const float row_h = options.row_height > 0.0f ? options.row_height : line + 6.0f;
-    const float budget_h = options.budget > 0 ? line * 2.0f + 10.0f : 0.0f;
+    const float budget_h = options.budget > 0 ? line * 3.0f + 12.0f : 0.0f;
     const float rows_h = static_cast<float>(std::max<size_t>(entries.size(), 1)) * (row_h + style.ItemSpacing.y) +
-                         line + style.ItemSpacing.y * 2.0f;
+                         line + style.ItemSpacing.y + style.WindowPadding.y * 2.0f;
     float list_h = options.list_height > 0.0f ? options.list_height
                                               : std::min(rows_h, ImGui::GetContentRegionAvail().y - budget_h);
     list_h = std::max(list_h, row_h * 2.0f + line);
@@ -102,6 +102,13 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
         const float col_tokens = col_length + ImGui::CalcTextSize("000 steps").x + 12.0f;
         const float col_note = col_tokens + ImGui::CalcTextSize("0000 tok").x + 12.0f;
         const float handle_w = std::max(width - check_w - style.ItemSpacing.x, 40.0f);
+        // Narrow: the columns that would run into the note ("over budget") give way.
+        const float note_w = ImGui::CalcTextSize("over budget").x + 4.0f;
+        const float note_x = col_note + note_w <= handle_w     ? col_note
+                             : col_tokens + note_w <= handle_w ? col_tokens
+                                                               : col_length;
+        const bool show_length = col_length < note_x;
+        const bool show_tokens = col_tokens < note_x;
 
         // The column titles.
         {
@@ -110,8 +117,8 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
             const float x0 = at.x + check_w + style.ItemSpacing.x;
             draw->AddText(ImVec2(x0 + col_label, at.y), kDim, "line");
             draw->AddText(ImVec2(x0 + col_value, at.y), kDim, options.value_name);
-            if (col_tokens < handle_w) draw->AddText(ImVec2(x0 + col_length, at.y), kDim, options.length_name);
-            if (col_note < handle_w) draw->AddText(ImVec2(x0 + col_tokens, at.y), kDim, "tokens");
+            if (show_length) draw->AddText(ImVec2(x0 + col_length, at.y), kDim, options.length_name);
+            if (show_tokens) draw->AddText(ImVec2(x0 + col_tokens, at.y), kDim, "tokens");
             ImGui::Dummy(ImVec2(width, line));
         }
         if (entries.empty()) ImGui::TextDisabled("No entries yet");
@@ -169,21 +176,19 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
                 draw->AddRectFilled(ImVec2(bx, by), ImVec2(bx + std::max(1.0f, bar_w * fill), by + bar_h),
                                     on ? kBar : kBarDim, 2.0f);
             }
-            if (col_tokens < handle_w) {
+            if (show_length) {
                 char length[32];
                 std::snprintf(length, sizeof length, "%d", e.length);
                 draw->AddText(ImVec2(row_min.x + col_length, ty), text, length);
             }
-            if (col_note < handle_w) {
+            if (show_tokens) {
                 char tokens[32];
                 std::snprintf(tokens, sizeof tokens, "%d", e.tokens);
                 draw->AddText(ImVec2(row_min.x + col_tokens, ty), text, tokens);
             }
             const char* note = !e.included ? "left out" : !e.kept ? "over budget" : nullptr;
             if (note) {
-                const float nx = col_note + ImGui::CalcTextSize(note).x < handle_w ? row_min.x + col_note
-                                                                                   : row_min.x + handle_w - ImGui::CalcTextSize(note).x - 4.0f;
-                draw->AddText(ImVec2(nx, ty), e.included ? kOver : kDim, note);
+                draw->AddText(ImVec2(row_min.x + note_x, ty), e.included ? kOver : kDim, note);
                 if (!e.included)
                     draw->AddLine(ImVec2(row_min.x + 2.0f, ty + line * 0.55f),
                                   ImVec2(row_min.x + col_value + value_w, ty + line * 0.55f), kDim);
@@ -230,7 +235,9 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
                 ImGui::TextDisabled("%d left out", excluded);
         }
         if (options.counter) {
-            ImGui::SameLine();
+            // On the same line when it fits, else on its own.
+            const float room = ImGui::GetContentRegionMax().x - (ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x);
+            if (ImGui::CalcTextSize(options.counter).x + style.ItemSpacing.x <= room) ImGui::SameLine();
             ImGui::TextDisabled("%s", options.counter);
         }
     }

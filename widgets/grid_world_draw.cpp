@@ -30,7 +30,7 @@ GridWorldHover DrawGridWorld(const char* id, const GridWorldView& view, ImVec2 s
     const int n = GridWorld::kSize;
     // Room for the coordinate labels left and below when there is space for them.
     const float side = std::max(std::min(size.x, size.y), 40.0f);
-    const bool labels = side >= 120.0f;
+    const bool labels = side >= 180.0f;  // smaller, the digits crowd the cells
     const float margin = labels ? ImGui::CalcTextSize("8").x + 6.0f : 1.0f;
     const float cell = std::max(3.0f, std::floor((side - margin - (labels ? line + 2.0f : 1.0f)) / static_cast<float>(n)));
     const float board = cell * static_cast<float>(n);

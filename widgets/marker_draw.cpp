@@ -31,8 +31,21 @@ int Projection(const char* id, const MarkerView& view, const std::vector<Project
         PlotStyle style;
         style.colour = HeatmapColour(t);
         style.thickness = i + 1 == lines.size() ? 2.5f : 1.5f;
-        const std::string label = "return " + std::to_string(view.lines[i].ret) + "##line" + std::to_string(i);
-        PlotLine(label.c_str(), lines[i].a.data(), lines[i].b.data(), static_cast<int>(lines[i].a.size()), style);
+        // No legend entry: the colour scale says what the colours mean.
+        const std::string label = "##return " + std::to_string(view.lines[i].ret) + " line " + std::to_string(i);
+        const int n = static_cast<int>(lines[i].a.size());
+        PlotLine(label.c_str(), lines[i].a.data(), lines[i].b.data(), n, style);
+    }
+    // Where each stopped, over all the lines: cut copies share the expert's path and
+    // end along it.
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const int n = static_cast<int>(lines[i].a.size());
+        PlotStyle end;
+        end.colour = HeatmapColour(std::clamp((view.lines[i].ret - view.scale_min) / span, 0.0, 1.0));
+        end.marker_radius = 4.5f;
+        const std::string label = "##end " + std::to_string(i);
+        if (n > 0) PlotScatter(label.c_str(), &lines[i].a[static_cast<size_t>(n - 1)], &lines[i].b[static_cast<size_t>(n - 1)], 1, end);
+        else PlotScatter(label.c_str(), nullptr, nullptr, 0, end);
     }
     const double start_a = view.start.x, start_b = axis == 1 ? view.start.y : view.start.z;
     const double goal_a = view.goal.x, goal_b = axis == 1 ? view.goal.y : view.goal.z;
@@ -45,7 +58,9 @@ int Projection(const char* id, const MarkerView& view, const std::vector<Project
     goal_style.marker_radius = 6.0f;
     PlotScatter("cup (goal)", &goal_a, &goal_b, 1, goal_style);
     const PlotResult r = EndPlot();
-    if (r.has_point && r.series >= 0 && r.series < static_cast<int>(lines.size())) return r.series;
+    // Series 0..n-1 are the paths, n..2n-1 their ends.
+    const int n = static_cast<int>(lines.size());
+    if (r.has_point && r.series >= 0 && r.series < 2 * n) return r.series % n;
     return -1;
 }
 
@@ -54,7 +69,7 @@ void ColourScale(const MarkerView& view, ImVec2 size) {
     ImGui::Dummy(size);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     const float line = ImGui::GetTextLineHeight();
-    const float top = at.y + line + 4.0f, bottom = at.y + size.y - line - 4.0f;
+    const float top = at.y + line * 1.5f + 6.0f, bottom = at.y + size.y - line - 4.0f;
     const float x0 = at.x + 4.0f, x1 = x0 + std::min(14.0f, size.x * 0.3f);
     draw->AddText(ImVec2(at.x, at.y), kDim, "return");
     const int steps = 32;
@@ -96,7 +111,7 @@ MarkerDrawResult DrawMarkerTrajectories(const char* id, const MarkerView& view, 
     }
     ImGui::PushID(id);
     const float spacing = ImGui::GetStyle().ItemSpacing.x;
-    const float scale_w = ImGui::CalcTextSize("return").x + 6.0f;
+    const float scale_w = std::max(ImGui::CalcTextSize("return").x, 14.0f + 5.0f + ImGui::CalcTextSize("100").x) + 8.0f;
     const bool stacked = size.x < 420.0f;
     const float plots_w = std::max(size.x - scale_w - spacing, 60.0f);
     const ImVec2 one = stacked ? ImVec2(plots_w, (size.y - ImGui::GetStyle().ItemSpacing.y) * 0.5f)
