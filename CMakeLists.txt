@@ -77,7 +77,7 @@ add_library(gpm_render STATIC ${GPM_RENDER_SOURCES})
 target_include_directories(gpm_render PUBLIC ${CMAKE_SOURCE_DIR}
   PRIVATE ${IMGUI_BACKEND_SOURCE_DIR} /usr/include/imgui/backends)
 target_compile_options(gpm_render PRIVATE ${GPM_WARNINGS})
-# Never link libGL or libOSMesa: both are opened at run time (DESIGN.md, platform facts).
+# Never link libGL or libOSMesa: both are opened at run time (docs/ARCHITECTURE.md, platform facts).
 target_link_libraries(gpm_render PUBLIC PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::STB ${CMAKE_DL_LIBS})
 
 # ---- gpm_widgets: ImGui drawing of domain values -----------------------------------

@@ -4,7 +4,7 @@
 //   - offscreen: OSMesa (libOSMesa opened at run time), for snapshots and tests;
 //   - window: GLFW (which opens libGL itself).
 // No GL library is linked: every GL entry point is loaded through the backend's own
-// get-proc-address (DESIGN.md, platform facts).
+// get-proc-address (docs/ARCHITECTURE.md, platform facts).
 //
 // Use:
 //   auto backend = CreateOffscreenBackend({1280, 800}, &error);   // ImGui context must exist

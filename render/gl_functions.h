@@ -1,7 +1,7 @@
 #pragma once
 // The GL entry points of our own code, and the renderer steps both backends share.
 // Every pointer comes from the backend's get-proc-address (OSMesaGetProcAddress or
-// glfwGetProcAddress), never from the link: see DESIGN.md, platform facts. The
+// glfwGetProcAddress), never from the link: see docs/ARCHITECTURE.md, platform facts. The
 // ImGui OpenGL 3 renderer gets its own table (imgl3wProcs) from the same function.
 //
 // One table per process: only one backend exists at a time (see backend.cpp).

@@ -1,5 +1,5 @@
 // Frames in a window through GLFW. GLFW opens libGL itself; our GL tables are filled
-// from glfwGetProcAddress, so nothing is linked against libGL (DESIGN.md).
+// from glfwGetProcAddress, so nothing is linked against libGL (docs/ARCHITECTURE.md).
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>

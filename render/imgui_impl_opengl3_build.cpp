@@ -1,6 +1,6 @@
 // The ImGui OpenGL 3 renderer, compiled from the source Debian ships as documentation
 // (libimgui.a has a copy, but its loader takes entry points from libGL, which is wrong
-// under OSMesa: DESIGN.md, platform facts). Here the stripped gl3w loader that comes
+// under OSMesa: docs/ARCHITECTURE.md, platform facts). Here the stripped gl3w loader that comes
 // with it is filled from the backend's own get-proc-address instead. Because this
 // object defines every ImGui_ImplOpenGL3_* and imgl3w* symbol, the archive's
 // imgui_impl_opengl3.o is never pulled into a link.

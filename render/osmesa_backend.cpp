@@ -1,5 +1,5 @@
 // Offscreen frames through OSMesa (Mesa's llvmpipe), opened with dlopen so that no GL
-// library is linked (DESIGN.md, platform facts). The frame is drawn into a buffer of
+// library is linked (docs/ARCHITECTURE.md, platform facts). The frame is drawn into a buffer of
 // ours; Capture() reads it back with glReadPixels.
 #include "render/osmesa_backend.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The colours of the original ARC testing interface (DESIGN.md), so users recognise
+// The colours of the original ARC testing interface (docs/ARCHITECTURE.md), so users recognise
 // the grids and tests can check pixels.
 #include <imgui.h>
 
