@@ -398,6 +398,7 @@ void PcfgSweepView::DrawNavigator(ViewHost& host) {
             if (ImGui::MenuItem("Resume", nullptr, false, s.stored && s.status == kRunCancelled && !m_job.Running()))
                 resume = index;
             if (ImGui::MenuItem("Use its settings")) use_settings = index;
+            widgets::RecordItem("pcfg-sweep/use_settings");
             ImGui::Separator();
             if (ImGui::MenuItem("Delete run...", nullptr, false, s.stored && s.run->run.id != m_running_id))
                 m_delete_id = s.run->run.id;

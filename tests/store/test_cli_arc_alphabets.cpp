@@ -4,7 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <chrono>
+#include <csignal>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -79,4 +82,41 @@ TEST_CASE("eval arc --alphabets: bad counts, --resume beside it, or --alphabet w
         CHECK(r.code == 2);
         CHECK(LineCount(r.err) == 1);
     }
+}
+
+TEST_CASE("eval arc --alphabets random:3: Ctrl+C during the second alphabet exits 130, leaves that run resumable, runs no third") {
+    TempDir dir;
+    const std::string store_path = dir / "s.sqlite";
+    const std::vector<std::string> args = {"eval",   "arc",       "--model", "builtin:identity", "--store", store_path,
+                                           "--quiet", "--no-cache", "--seed", "4", "--alphabets", "random:3",
+                                           "--out",  dir / "arc.jsonl"};
+    gpm::test::Child child(args, {{"GPM_TEST_MODEL_DELAY_MS", "20"}}, dir.Path(), "interrupted");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);  // hang guard
+    for (bool sent = false; !sent;) {
+        REQUIRE_MESSAGE(child.Running(), "the runs ended before the second alphabet started");
+        REQUIRE(std::chrono::steady_clock::now() < deadline);
+        {
+            ExperimentStore store(store_path);
+            const std::vector<RunListing> runs = store.ListRuns();
+            if (runs.size() == 2 && runs[0].stats.done >= 1) {
+                child.Signal(SIGINT);
+                sent = true;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    CHECK(child.Wait() == 130);
+    CHECK(child.Stdout().find("the alphabets after random:5 were not run") != std::string::npos);
+    CHECK(child.Stdout().find("over 3 random alphabets") == std::string::npos);  // no spread of a partial set
+    ExperimentStore store(store_path);
+    const std::vector<RunListing> runs = store.ListRuns();  // newest first
+    REQUIRE(runs.size() == 2);
+    CHECK(runs[0].run.status == kRunCancelled);
+    CHECK(runs[1].run.status == kRunFinished);
+    CHECK(nlohmann::json::parse(runs[0].run.alphabet)["tokens"].get<std::vector<std::string>>() ==
+          ParseAlphabetSpec("random:5").Tokens());
+    const gpm::test::RunResult resumed =
+        RunGpm({"eval", "arc", "--store", store_path, "--quiet", "--resume", runs[0].run.id, "--out", dir / "r.jsonl"},
+               dir.Path());
+    CHECK_MESSAGE(resumed.code == 0, resumed.err);
 }

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -181,4 +182,35 @@ TEST_CASE("pcfg int lists: spaces are fine, repeats and words are not") {
     CHECK_THROWS_AS(ParsePcfgIntList("", "k values", 1, 32), InputError);
     CHECK_THROWS_AS(ParsePcfgIntList("40", "k values", 1, 32), InputError);
     CHECK(PcfgIntListText({1, 2, 4}) == "1,2,4");
+}
+
+TEST_CASE("pcfg run: two writers resuming one run store every task once, and each counts the other's as done") {
+    TempDir dir;
+    PcfgRun run = [&] {
+        ExperimentStore store(dir / "s.sqlite");
+        return CreatePcfgRun(store, SmallSpec());
+    }();
+    // Two connections to one file, as two `gpm eval pcfg --resume` processes have,
+    // both starting from the same (empty) view of what is stored.
+    ExperimentStore first(dir / "s.sqlite"), second(dir / "s.sqlite");
+    auto model_a = Builtin("builtin:induction");
+    auto model_b = Builtin("builtin:induction");
+    int done_a = 0, done_b = 0;
+    SweepControl control_a, control_b;
+    control_a.on_progress = [&](const SweepProgress& p) { done_a = p.done; };
+    control_b.on_progress = [&](const SweepProgress& p) { done_b = p.done; };
+    PcfgRun run_b = run;
+    std::string status_b;
+    std::thread other([&] { status_b = RunPcfgRun(run_b, *model_b, &second, control_b); });
+    const std::string status_a = RunPcfgRun(run, *model_a, &first, control_a);
+    other.join();
+    CHECK(status_a == kRunFinished);
+    CHECK(status_b == kRunFinished);
+    CHECK(done_a == run.Total());
+    CHECK(done_b == run.Total());
+    const std::vector<ResultRecord> results = first.Results(run.run.id);
+    CHECK(results.size() == static_cast<size_t>(run.Total()));
+    std::set<std::string> keys;
+    for (const ResultRecord& r : results) keys.insert(r.item_key);
+    CHECK(keys.size() == results.size());
 }

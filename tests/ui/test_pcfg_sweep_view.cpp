@@ -9,6 +9,8 @@
 
 #include "app/keys.h"
 #include "app/scene.h"
+#include "app/model_factory.h"
+#include "app/sweep/pcfg_sweep.h"
 #include "app/views/pcfg_sweep_view.h"
 #include "app/views/pcfg_view.h"
 #include "tasks/core/error.h"
@@ -320,4 +322,47 @@ TEST_CASE("pcfg sweep: right-click > Delete run... asks first; Delete removes th
     CHECK(view->Runs().empty());
     gpm::ExperimentStore store(store_path);
     CHECK(gpm::ListPcfgRuns(store).empty());
+}
+
+TEST_CASE("pcfg sweep: a CLI run with 70 w values shows no table (ImGui holds 64 columns), and Use its settings refuses it") {
+    const std::string store_path = FreshStore("ui-pcfg-sweep-wide");
+    std::string id;
+    {
+        // As `gpm eval pcfg --k 71 --w 0..69` stores it: more w values than a table holds.
+        gpm::ExperimentStore store(store_path);
+        gpm::PcfgRunSpec spec;
+        spec.model.name = "builtin:identity";
+        spec.grid.ks = {71};
+        for (int w = 0; w < 70; ++w) spec.grid.ws.push_back(w);
+        spec.grid.tasks_per_cell = 1;
+        gpm::PcfgRun run = gpm::CreatePcfgRun(store, spec);
+        std::string error;
+        auto model = gpm::CreateModel(spec.model, &error);
+        REQUIRE(model);
+        REQUIRE(gpm::RunPcfgRun(run, *model, &store, gpm::SweepControl{}) == gpm::kRunFinished);
+        id = run.run.id;
+    }
+    UiDriver ui(SweepState(SmallGrid(), "builtin:identity"));
+    gpm::PcfgSweepView* view = FindSweep(ui);
+    REQUIRE(view);
+    REQUIRE(view->Runs().size() == 1);
+    CHECK(view->Runs()[0].run->run.id == id);
+    ui.Click("pcfg-sweep/run/0");
+    ui.Frame();
+    CHECK(view->Primary() == 0);
+    CHECK(gpm::widgets::FindRecordedItem("pcfg-sweep/heatmap/A"));
+    CHECK_FALSE(gpm::widgets::FindRecordedItem("pcfg-sweep/table/A"));  // the text instead of a table
+
+    const gpm::PcfgSweepParams before = view->Params();
+    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
+    ui.Frame();
+    ui.IO().MouseDown[1] = true;
+    ui.Frame();
+    ui.IO().MouseDown[1] = false;
+    ui.Frame();
+    ui.Click("pcfg-sweep/use_settings");
+    ui.Frame();
+    CHECK(ui.wb->Error().find("this run's grid is larger than the inspector edits") == 0);
+    CHECK(view->Params().ks == before.ks);  // the inspector keeps its grid
+    CHECK(view->Params().ws == before.ws);
 }
