@@ -18,6 +18,7 @@
 #include "app/arc_source.h"
 #include "app/jobs/job.h"
 #include "app/model_factory.h"
+#include "app/panels/panel_state.h"
 #include "app/request_log.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
@@ -174,6 +175,9 @@ public:
     // scenes): the navigator scrolls the selected task into view once.
     bool scroll_to_selected = true;
 
+    // What the panels keep between frames (app/panels/panel_state.h).
+    PanelState& Panels() { return m_panels; }
+
     // Every string the next frame may draw that the font atlas must cover.
     std::string TextToDraw() const;
 
@@ -212,6 +216,7 @@ private:
     std::shared_ptr<SweepModelChain> m_sweep_chain;  // the running sweep's, for its cache figures
     std::string m_run_id;
     std::shared_ptr<RequestLog> m_log = std::make_shared<RequestLog>();
+    PanelState m_panels;
 };
 
 }  // namespace gpm

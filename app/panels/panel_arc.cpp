@@ -10,6 +10,7 @@
 #include <imgui.h>
 
 #include "app/panels/panels.h"
+#include "app/ui/colours.h"
 #include "app/panels/ui_symbols.h"
 #include "app/workbench.h"
 #include "tasks/transform/arc_confidence.h"
@@ -19,8 +20,8 @@
 namespace gpm {
 namespace {
 
-const ImVec4 kGreen(0.30f, 0.80f, 0.35f, 1.0f);
-const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
+using ui::kGreen;
+using ui::kRed;
 const ImVec4 kMergeColour(0.95f, 0.55f, 0.25f, 1.0f);
 
 // How many examples the prompt holds: the query is grid 2n of the merge marks.

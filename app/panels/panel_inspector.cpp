@@ -8,6 +8,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/panels/panels.h"
+#include "app/ui/colours.h"
 #include "app/panels/ui_symbols.h"
 #include "app/workbench.h"
 #include "tasks/prompt/grid_format.h"
@@ -20,8 +21,8 @@
 namespace gpm {
 namespace {
 
-const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
-const ImVec4 kAmber(0.95f, 0.75f, 0.25f, 1.0f);
+using ui::kRed;
+using ui::kAmber;
 
 // Separators written so that spaces and newlines are visible.
 std::string Visible(const std::string& s) {
@@ -70,8 +71,8 @@ void FormatSection(Workbench& wb) {
 
 // Presets, a random alphabet from a seed, and alphabet files (JSON or one token per line).
 void AlphabetPresets(Workbench& wb) {
-    static int random_seed = 0;       // UI state of the one inspector
-    static std::string file_path;
+    int& random_seed = wb.Panels().random_alphabet_seed;
+    std::string& file_path = wb.Panels().alphabet_file;
     const auto apply = [&](const std::string& spec) {
         if (auto error = wb.ApplyAlphabetSpec(spec)) wb.alphabet_error = *error;
         else wb.SetStatus("alphabet: " + spec);

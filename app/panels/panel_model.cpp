@@ -11,6 +11,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/llm/openai_model.h"
+#include "app/ui/colours.h"
 #include "app/panels/panels.h"
 #include "app/panels/ui_symbols.h"
 #include "app/workbench.h"
@@ -34,27 +35,11 @@ OpenAiConfig PanelServerConfig(const ModelSettings& m) {
 
 namespace {
 
-const ImVec4 kGreen(0.30f, 0.80f, 0.35f, 1.0f);
-const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
+using ui::kGreen;
+using ui::kRed;
 
 bool IsServer(const ModelSettings& m) { return m.name.rfind("openai:", 0) == 0; }
 
-// What the last Test connection / model list said.
-struct ServerCheck {
-    std::future<std::string> pending;
-    std::string answer;
-    bool ok = false;
-    std::future<ModelListResult> pending_models;
-    std::vector<std::string> models;
-    std::string support_key, support;  // ConstraintSupport() of the server last shown
-    std::future<ContextLengthResult> pending_context;
-    std::string context_answer;
-    bool context_ok = false;
-};
-ServerCheck& Check() {
-    static ServerCheck check;  // UI state of the one model panel
-    return check;
-}
 
 void ServerSettings(Workbench& wb) {
     ModelSettings& m = wb.State().model;
@@ -74,7 +59,7 @@ void ServerSettings(Workbench& wb) {
     std::string model = m.name.substr(7);
     ImGui::SetNextItemWidth(-90);
     if (ImGui::InputTextWithHint("model", "name on the server", &model)) m.name = "openai:" + model;
-    ServerCheck& check = Check();
+    ServerCheck& check = wb.Panels().server;
     if (!check.models.empty() && ImGui::BeginCombo("##served", "pick a served model")) {
         for (const auto& name : check.models)
             if (ImGui::Selectable(name.c_str(), name == model)) m.name = "openai:" + name;
@@ -153,7 +138,7 @@ void ContextBudget(Workbench& wb) {
     ImGui::SetNextItemWidth(-90);
     if (ImGui::InputInt("answer room", &t.reserve, 100, 1000)) t.reserve = std::clamp(t.reserve, 0, 1 << 24);
     widgets::RecordItem("model/reserve");
-    ServerCheck& check = Check();
+    ServerCheck& check = wb.Panels().server;
     if (IsServer(m)) {
         const bool busy = check.pending_context.valid();
         if (busy) ImGui::BeginDisabled();

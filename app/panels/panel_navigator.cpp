@@ -8,6 +8,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/panels/panels.h"
+#include "app/ui/colours.h"
 #include "app/panels/ui_symbols.h"
 #include "app/workbench.h"
 #include "tasks/core/number_text.h"
@@ -16,8 +17,8 @@
 namespace gpm {
 namespace {
 
-const ImVec4 kGreen(0.30f, 0.80f, 0.35f, 1.0f);
-const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
+using ui::kGreen;
+using ui::kRed;
 const ImVec4 kGrey(0.55f, 0.55f, 0.55f, 1.0f);
 const ImVec4 kOverColour(0.95f, 0.55f, 0.25f, 1.0f);
 

@@ -13,6 +13,7 @@
 #include <imgui_stdlib.h>
 
 #include "app/panels/panels.h"
+#include "app/ui/colours.h"
 #include "app/ui/latency_text.h"
 #include "app/panels/ui_symbols.h"
 #include "app/tokenizer_source.h"
@@ -27,8 +28,8 @@
 namespace gpm {
 namespace {
 
-const ImVec4 kGreen(0.30f, 0.80f, 0.35f, 1.0f);
-const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
+using ui::kGreen;
+using ui::kRed;
 
 int CountLines(const std::string& text) {
     int lines = text.empty() ? 0 : 1;
@@ -42,48 +43,24 @@ void MonoText(Workbench& wb, const std::string& text) {
     if (wb.Fonts().mono) ImGui::PopFont();
 }
 
-// The token view's results, computed once per (prompt, encoding) and kept between
-// frames: a frame only draws.
-struct TokenView {
-    std::string prompt, encoding;  // what the results are for
-    bool valid = false;
-    std::shared_ptr<const Tokenizer> tokenizer;
-    std::string loaded_from;  // the setting it was loaded for (a name or a file)
-    std::string error;
-    TokenizedText tokens;
-    MergeCheck check;
-    std::string explanation, suggestion;
-    std::uint64_t generation = 0;
-    widgets::TokenStripState strip;
-    // The server's own tokenisation of the same prompt (llama.cpp, vLLM /tokenize).
-    std::future<TokenizeResult> server_pending;
-    std::string server_prompt;  // what was sent
-    std::string server_answer;
-    bool server_agrees = false;
-};
 
-TokenView& TheTokenView() {
-    static TokenView view;
-    return view;
-}
 
 // The encodings on disk, looked up once (a frame must not touch the file system);
 // looked up again when the encoding menu opens.
-const std::vector<std::string>& Encodings(bool refresh = false) {
-    static std::vector<std::string> names;
-    static bool looked = false;
-    if (!looked || refresh) {
-        names = AvailableEncodings();
-        looked = true;
+const std::vector<std::string>& Encodings(Workbench& wb, bool refresh = false) {
+    PanelState& panels = wb.Panels();
+    if (!panels.encodings_looked || refresh) {
+        panels.encodings = AvailableEncodings();
+        panels.encodings_looked = true;
     }
-    return names;
+    return panels.encodings;
 }
 
 // The setting if that encoding is installed (or it is a file), else the first one
 // that is ("" if none).
-std::string EffectiveEncoding(const std::string& wanted) {
+std::string EffectiveEncoding(Workbench& wb, const std::string& wanted) {
     if (IsTokenizerPath(wanted)) return wanted;
-    const auto& names = Encodings();
+    const auto& names = Encodings(wb);
     for (const auto& n : names)
         if (n == wanted) return n;
     return names.empty() ? "" : names.front();
@@ -197,8 +174,8 @@ void ServerComparison(Workbench& wb, TokenView& view, const std::string& prompt,
 // The toolbar line and the strip, in the space left in the prompt child.
 void DrawTokenView(Workbench& wb, const std::string& prompt) {
     TokenViewSettings& settings = wb.State().arc.tokens;
-    TokenView& view = TheTokenView();
-    const std::string encoding = EffectiveEncoding(settings.encoding);
+    TokenView& view = wb.Panels().tokens;
+    const std::string encoding = EffectiveEncoding(wb, settings.encoding);
     if (encoding.empty()) {
         ImGui::PushTextWrapPos(0.0f);
         ImGui::TextColored(kRed, "%s %s", symbols::kWarning, TokenizerInstallHint().c_str());
@@ -210,11 +187,11 @@ void DrawTokenView(Workbench& wb, const std::string& prompt) {
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 7.5f);
     const std::string shown = IsTokenizerPath(encoding) ? std::filesystem::path(encoding).filename().string() : encoding;
     if (ImGui::BeginCombo("##encoding", shown.c_str())) {
-        for (const auto& name : Encodings(ImGui::IsWindowAppearing())) {
+        for (const auto& name : Encodings(wb, ImGui::IsWindowAppearing())) {
             if (ImGui::Selectable(name.c_str(), name == encoding)) settings.encoding = name;
         }
         // Any tokenizer file: a tiktoken JSON, a .tiktoken file or a Hugging Face tokenizer.json.
-        static std::string file;
+        std::string& file = wb.Panels().tokenizer_file;
         ImGui::Separator();
         ImGui::SetNextItemWidth(ImGui::GetFontSize() * 16.0f);
         ImGui::InputTextWithHint("##tokenizer_file", "or a tokenizer file (tokenizer.json, .tiktoken)", &file);
@@ -283,7 +260,7 @@ void DrawPromptPane(Workbench& wb) {
     widgets::RecordItem("prompt/copy");
     ImGui::SameLine();
     bool& show_tokens = wb.State().arc.tokens.show;
-    const bool installed = !Encodings().empty();
+    const bool installed = !Encodings(wb).empty();
     ImGui::Checkbox(installed ? "Tokens" : "Tokens (not installed)", &show_tokens);
     widgets::RecordItem("prompt/tokens");
     if (ImGui::IsItemHovered()) {

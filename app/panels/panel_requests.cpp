@@ -13,7 +13,7 @@
 namespace gpm {
 
 void DrawRequestLog(Workbench& wb) {
-    static int selected_id = 0;  // UI-only: which row is open
+    int& selected_id = wb.Panels().request_selected;  // which row is open
     const std::vector<RequestRecord> records = wb.Log().Snapshot();
     if (records.empty()) {
         ImGui::TextDisabled("No requests yet. Predict (F5) or Evaluate to send some.");

@@ -2,6 +2,7 @@
 //
 // Index: [styles] | [scene fields] | [inspector] | [trial table] | [prompt pane] |
 // [runner]
+#include "app/ui/colours.h"
 #include "app/views/complete_common.h"
 
 #include <algorithm>
@@ -323,7 +324,7 @@ void TrialTable(const char* id, const std::vector<TrialResult>& trials, const st
         const TrialSummary s = Summarise(trials);
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextColored(ImVec4(0.34f, 0.66f, 1.0f, 1.0f), "median");
+        ImGui::TextColored(ui::kBlue, "median");
         ImGui::TableNextColumn();
         Cell(s.dtw.median);
         ImGui::TableNextColumn();

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/jobs/job.h"
+#include "app/ui/colours.h"
 #include "tasks/complete/completion_run.h"
 #include "tasks/core/json_fields.h"
 #include "widgets/plot.h"
@@ -29,9 +30,9 @@ inline const ImU32 kTrialColour = IM_COL32(86, 168, 255, 80);
 inline const ImU32 kMedianColour = IM_COL32(86, 168, 255, 255);
 inline const ImU32 kContextShade = IM_COL32(150, 160, 190, 26);
 inline const ImU32 kPredictionShade = IM_COL32(255, 168, 64, 18);
-inline const ImVec4 kRed(0.95f, 0.35f, 0.30f, 1.0f);
-inline const ImVec4 kAmber(0.95f, 0.75f, 0.25f, 1.0f);
-inline const ImVec4 kGreen(0.30f, 0.80f, 0.35f, 1.0f);
+using ui::kAmber;
+using ui::kGreen;
+using ui::kRed;
 
 widgets::PlotStyle ContextStyle();
 widgets::PlotStyle TruthStyle();

@@ -1,4 +1,5 @@
 // The "loops" view (see complete_loops.h).
+#include "app/ui/colours.h"
 #include "app/views/complete_loops.h"
 
 #include <algorithm>
@@ -133,7 +134,7 @@ void LoopsView::DrawCanvas(ViewHost& host) {
         std::snprintf(label, sizeof label, "trial %d of %d", m_runner.Done(), m_runner.Total());
         ImGui::ProgressBar(m_runner.Fraction(), ImVec2(-1, 0), label);
     } else if (!m_trials.empty()) {
-        ImGui::TextColored(ImVec4(0.34f, 0.66f, 1.0f, 1.0f), "%s", m_trials_model.c_str());
+        ImGui::TextColored(ui::kBlue, "%s", m_trials_model.c_str());
         ImGui::SameLine();
         ImGui::TextUnformatted(SummaryLine(Summarise(m_trials)).c_str());
     } else {

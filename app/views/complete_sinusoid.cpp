@@ -1,4 +1,5 @@
 // The "sinusoid" view (see complete_sinusoid.h).
+#include "app/ui/colours.h"
 #include "app/views/complete_sinusoid.h"
 
 #include <algorithm>
@@ -132,7 +133,7 @@ void SinusoidView::DrawCanvas(ViewHost& host) {
         std::snprintf(label, sizeof label, "trial %d of %d", m_runner.Done(), m_runner.Total());
         ImGui::ProgressBar(m_runner.Fraction(), ImVec2(-1, 0), label);
     } else if (!m_trials.empty()) {
-        ImGui::TextColored(ImVec4(0.34f, 0.66f, 1.0f, 1.0f), "%s", m_trials_model.c_str());
+        ImGui::TextColored(ui::kBlue, "%s", m_trials_model.c_str());
         ImGui::SameLine();
         ImGui::TextUnformatted(SummaryLine(Summarise(m_trials)).c_str());
     } else {

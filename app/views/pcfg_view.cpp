@@ -2,6 +2,7 @@
 //
 // Index: parameters | chips | generation and prediction | navigator | canvas |
 // inspector | prompt pane | scene state
+#include "app/ui/colours.h"
 #include "app/views/pcfg_view.h"
 #include "app/ui/latency_text.h"
 
@@ -415,7 +416,7 @@ void PcfgView::DrawPrediction(ViewHost& host) {
     }
     bool good = false;
     const std::string verdict = PcfgVerdict(*m_result, &good);
-    ImGui::TextColored(ImVec4(0.34f, 0.66f, 1.0f, 1.0f), "%s", m_result_model.c_str());
+    ImGui::TextColored(ui::kBlue, "%s", m_result_model.c_str());
     ImGui::SameLine();
     ImGui::PushTextWrapPos(0);
     ImGui::TextColored(good ? kGreen : kRed, "%s", verdict.c_str());
