@@ -2,7 +2,6 @@
 //
 // Index: [styles] | [scene fields] | [inspector] | [trial table] | [prompt pane] |
 // [runner]
-#include "app/ui/colours.h"
 #include "app/views/complete_common.h"
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 
 #include "app/model_factory.h"
 #include "app/view_host.h"
+#include "app/ui/colours.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
 #include "tasks/model/builtin_models.h"

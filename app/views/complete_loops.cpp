@@ -1,5 +1,4 @@
 // The "loops" view (see complete_loops.h).
-#include "app/ui/colours.h"
 #include "app/views/complete_loops.h"
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <imgui.h>
 
 #include "app/view_host.h"
+#include "app/ui/colours.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 

@@ -1,5 +1,4 @@
 // The "sinusoid" view (see complete_sinusoid.h).
-#include "app/ui/colours.h"
 #include "app/views/complete_sinusoid.h"
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <imgui.h>
 
 #include "app/view_host.h"
+#include "app/ui/colours.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
 #include "widgets/item_registry.h"

@@ -2,7 +2,6 @@
 //
 // Index: series and plot data | runs | navigator (synthetic set, CSV) | canvas (a
 // plot per pose dimension) | inspector | prompt pane | scene state
-#include "app/ui/colours.h"
 #include "app/views/complete_sweeping.h"
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 
 #include "app/panels/ui_symbols.h"
 #include "app/view_host.h"
+#include "app/ui/colours.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 

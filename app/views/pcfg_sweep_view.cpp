@@ -3,7 +3,6 @@
 // Index: parameters | runs (start, resume, poll, store) | navigator | canvas |
 // inspector | prompt pane | scene state
 #include "app/views/pcfg_sweep_view.h"
-#include "app/ui/latency_text.h"
 
 #include <algorithm>
 #include <charconv>
@@ -22,6 +21,7 @@
 #include "app/views/complete_common.h"
 #include "app/views/pcfg_choices.h"
 #include "app/view_host.h"
+#include "app/ui/latency_text.h"
 #include "tasks/core/error.h"
 #include "tasks/core/number_text.h"
 #include "tasks/model/builtin_models.h"

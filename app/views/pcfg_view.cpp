@@ -2,9 +2,7 @@
 //
 // Index: parameters | chips | generation and prediction | navigator | canvas |
 // inspector | prompt pane | scene state
-#include "app/ui/colours.h"
 #include "app/views/pcfg_view.h"
-#include "app/ui/latency_text.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -15,6 +13,8 @@
 
 #include "app/views/complete_common.h"
 #include "app/view_host.h"
+#include "app/ui/latency_text.h"
+#include "app/ui/colours.h"
 #include "tasks/core/error.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "widgets/arc_palette.h"
