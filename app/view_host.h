@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_state.h"
-#include "app/model_factory.h"
-#include "app/request_log.h"
+#include "app/models/model_factory.h"
+#include "app/models/request_log.h"
 
 struct ImFont;
 

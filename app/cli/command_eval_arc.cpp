@@ -23,7 +23,7 @@
 #include "app/cli/progress_line.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
-#include "app/sweep/context_budget.h"
+#include "app/models/context_budget.h"
 #include "app/tokenizer_source.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/core/error.h"

@@ -15,7 +15,7 @@
 #include "app/cli/listed_models.h"
 #include "app/cli/options.h"
 #include "app/cli/progress_line.h"
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "tasks/complete/series_tasks.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_models.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 
 namespace gpm {
 

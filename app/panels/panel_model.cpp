@@ -10,7 +10,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 #include "app/ui/colours.h"
 #include "app/panels/panels.h"
 #include "app/panels/ui_symbols.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 #include "tasks/prompt/merge_check.h"
 #include "tasks/prompt/tokenizer.h"
 #include "widgets/token_strip.h"

@@ -1,7 +1,7 @@
 #pragma once
 // One function per panel of the workbench window; each draws into the current child
 // region and edits the workbench through its actions.
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 
 namespace gpm {
 

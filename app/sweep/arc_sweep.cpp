@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/store/stable_hash.h"
-#include "app/sweep/model_wrappers.h"
+#include "app/models/model_wrappers.h"
 #include "app/sweep/run_params.h"
 #include "app/version.h"
 #include "tasks/transform/arc_constraint.h"
@@ -25,17 +25,6 @@
 namespace gpm {
 
 // ---- names --------------------------------------------------------------------------
-
-bool IsBuiltinModel(const ModelSpec& model) { return IsBuiltinModelName(model.name); }
-
-std::string ServerLabel(const ModelSpec& model) {
-    if (IsBuiltinModel(model)) return "builtin";
-    std::string url = model.base_url;
-    while (!url.empty() && url.back() == '/') url.pop_back();
-    return url;
-}
-
-int DefaultConcurrency(const ModelSpec& model) { return IsBuiltinModel(model) ? 1 : std::max(1, model.concurrency); }
 
 std::string ArcItemKey(const ArcTask& task, int test_index) {
     return (task.split.empty() ? "" : task.split + "/") + task.id + ":" + std::to_string(test_index);
@@ -47,7 +36,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string Endpoint(const ModelSpec& model) { return IsBuiltinModel(model) ? "" : model.endpoint; }
 
 ArcPromptSettings SettingsOf(const ArcSweepSpec& spec) {
     ArcPromptSettings settings;
@@ -356,24 +344,6 @@ ArcSweepOutcome SummarizeArcSweep(const ArcSweep& sweep, const std::vector<Resul
         outcome.complete.push_back(complete);
     }
     return outcome;
-}
-
-// ---- the model chain ----------------------------------------------------------------
-
-std::unique_ptr<SweepModelChain> SweepModelChain::Create(const ModelSpec& spec, ExperimentStore& store,
-                                                         CachePolicy policy, std::string* error,
-                                                         std::shared_ptr<RequestLog> log) {
-    std::unique_ptr<Model> base = CreateModel(spec, error);
-    if (!base) return nullptr;
-    auto chain = std::unique_ptr<SweepModelChain>(new SweepModelChain());
-    chain->m_layers.push_back(std::move(base));
-    if (IsBuiltinModel(spec)) chain->m_layers.push_back(std::make_unique<LockedModel>(*chain->m_layers.back()));
-    if (const int delay = TestModelDelayMs(); delay > 0)
-        chain->m_layers.push_back(std::make_unique<DelayedModel>(*chain->m_layers.back(), delay));
-    chain->m_cache =
-        std::make_unique<CachingModel>(*chain->m_layers.back(), store, ServerLabel(spec), Endpoint(spec), policy);
-    if (log) chain->m_logged = std::make_unique<LoggedModel>(*chain->m_cache, std::move(log));
-    return chain;
 }
 
 }  // namespace gpm

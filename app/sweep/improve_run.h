@@ -33,7 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "app/store/experiment_store.h"
 #include "tasks/improve/context_buffer.h"
 #include "tasks/improve/improve_format.h"

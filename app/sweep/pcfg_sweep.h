@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/stored_items.h"
 #include "tasks/prompt/alphabet_presets.h"

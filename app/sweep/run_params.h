@@ -3,7 +3,7 @@
 // "parameters" JSON, written and read back in one place so both kinds agree.
 #include <nlohmann/json.hpp>
 
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "tasks/model/model.h"
 
 namespace gpm {

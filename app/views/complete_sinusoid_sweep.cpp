@@ -12,7 +12,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "app/view_host.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 #include "tests/http/raw_http_server.h"
 
 namespace {

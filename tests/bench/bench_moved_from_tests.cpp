@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 #include "tasks/core/error.h"
 #include "tasks/transform/arc_task.h"
 #include "tasks/transform/pcfg.h"

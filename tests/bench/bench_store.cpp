@@ -17,7 +17,7 @@
 #include <string>
 
 #include "app/arc_source.h"
-#include "app/store/caching_model.h"
+#include "app/models/caching_model.h"
 #include "app/store/experiment_store.h"
 #include "app/store/stable_hash.h"
 #include "app/sweep/arc_sweep.h"

@@ -9,7 +9,7 @@
 
 #include <chrono>
 
-#include "app/llm/openai_protocol.h"
+#include "app/models/llm/openai_protocol.h"
 #include "tests/http/fake_server.h"
 #include "tests/http/raw_http_server.h"
 #include "tests/http/test_support.h"

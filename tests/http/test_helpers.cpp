@@ -1,8 +1,8 @@
 // ListModels, Health, Tokenize, and openai:MODEL in the model factory.
 #include <doctest/doctest.h>
 
-#include "app/llm/openai_protocol.h"
-#include "app/model_factory.h"
+#include "app/models/llm/openai_protocol.h"
+#include "app/models/model_factory.h"
 #include "tests/http/fake_server.h"
 #include "tests/http/test_support.h"
 

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 
-#include "app/llm/openai_model.h"
-#include "app/llm/openai_protocol.h"
+#include "app/models/llm/openai_model.h"
+#include "app/models/llm/openai_protocol.h"
 
 using namespace gpm;
 using namespace gpm::llm;

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <string>
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 
 namespace gpm::testing {
 

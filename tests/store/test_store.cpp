@@ -7,7 +7,7 @@
 #include <set>
 #include <thread>
 
-#include "app/store/caching_model.h"
+#include "app/models/caching_model.h"
 #include "app/store/experiment_store.h"
 #include "app/store/stable_hash.h"
 #include "store_test_support.h"

@@ -9,7 +9,7 @@
 
 #include "app/keys.h"
 #include "app/scene.h"
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "app/sweep/pcfg_sweep.h"
 #include "app/views/pcfg_sweep_view.h"
 #include "app/views/pcfg_view.h"

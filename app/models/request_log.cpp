@@ -1,4 +1,4 @@
-#include "app/request_log.h"
+#include "app/models/request_log.h"
 
 #include <chrono>
 #include <exception>

@@ -5,7 +5,7 @@
 //   4. text checks: UTF-8, printable excerpts, redaction
 //   5. JSON parsing with positions, server messages, context overflow
 //   6. answers: choices, logprobs, usage; model lists; token ids
-#include "app/llm/openai_protocol.h"
+#include "app/models/llm/openai_protocol.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "app/sweep/model_wrappers.h"
+#include "app/models/model_wrappers.h"
 
 #include <algorithm>
 #include <chrono>

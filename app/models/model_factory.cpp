@@ -1,6 +1,6 @@
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 #include "tasks/model/builtin_models.h"
 
 namespace gpm {

@@ -2,7 +2,7 @@
 //   1. slots and libcurl set-up
 //   2. waiting: slots, the token bucket, pauses, cancellation
 //   3. one transfer: options, callbacks, the multi loop, classification
-#include "app/llm/http_pool.h"
+#include "app/models/llm/http_pool.h"
 
 #include <curl/curl.h>
 

@@ -4,7 +4,7 @@
 //   3. error texts a user can act on
 //   4. Complete(): samples, parsing, stop strings
 //   5. helpers: models, health, tokenize, constraints
-#include "app/llm/openai_model.h"
+#include "app/models/llm/openai_model.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <cstdio>
 
-#include "app/llm/http_pool.h"
+#include "app/models/llm/http_pool.h"
 #include "app/version.h"
 #include "tasks/core/rng.h"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/llm/openai_protocol.h"
+#include "app/models/llm/openai_protocol.h"
 #include "tasks/core/rng.h"
 #include "tasks/model/model.h"
 

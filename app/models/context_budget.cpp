@@ -1,4 +1,4 @@
-#include "app/sweep/context_budget.h"
+#include "app/models/context_budget.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "app/store/caching_model.h"
+#include "app/models/caching_model.h"
 
 #include <algorithm>
 #include <chrono>
