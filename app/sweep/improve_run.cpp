@@ -432,6 +432,11 @@ std::string RunImproveTrials(ImproveRun& run, Model& model, ExperimentStore* sto
         if (tokenizer) loop.MutableBuffer().SetTokenCounter(TokenCounter::FromTokenizer(tokenizer.get()));
         auto started = std::chrono::steady_clock::now();
         while (!loop.Done() && !cancelled()) {
+            if (control.before_step) {
+                // Held while the hook blocks (paused): the other trials wait too.
+                std::lock_guard<std::mutex> lock(report_mutex);
+                if (!control.before_step(trial, loop)) break;
+            }
             if (!loop.InEpisode()) started = std::chrono::steady_clock::now();
             const bool ended = loop.Step();
             if (control.on_step) {

@@ -149,6 +149,11 @@ struct ImproveControl {
     // After every environment step (the window's live view), on the trial's thread,
     // one call at a time. The loop is only valid during the call.
     std::function<void(int trial, const OnlineLoop& loop)> on_step;
+    // Before every environment step, on the trial's thread, one call at a time: the
+    // window's pause / single step (it may block) and its context edits (the loop's
+    // buffer may be changed here; such edits are not part of what a resume rebuilds).
+    // False stops the run as a cancel does.
+    std::function<bool(int trial, OnlineLoop& loop)> before_step;
 };
 
 // Runs the episodes `stored` does not hold (all of them for a new run), storing each
