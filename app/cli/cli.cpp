@@ -7,6 +7,7 @@
 
 #include "app/cli/command_eval_arc.h"
 #include "app/cli/command_eval_complete.h"
+#include "app/cli/command_eval_improve.h"
 #include "app/cli/command_eval_pcfg.h"
 #include "app/cli/command_gui.h"
 #include "app/cli/command_runs.h"
@@ -35,6 +36,7 @@ int RunCli(int argc, char** argv) {
     AddEvalArcCommands(cli);
     AddEvalCompleteCommands(cli);
     AddEvalPcfgCommands(cli);
+    AddEvalImproveCommands(cli);
     AddRunsCommands(cli);
     AddTokenizeCommands(cli);
 
