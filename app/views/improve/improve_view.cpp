@@ -467,7 +467,8 @@ void ImproveView::DrawRunControls(ViewHost& host) {
     ImGui::EndDisabled();
     widgets::RecordItem(Name() + "/stop");
     if (m_shown) {
-        ImGui::SameLine();
+        const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+        if (right - ImGui::GetItemRectMax().x >= 150.0f) ImGui::SameLine();
         const int total = m_shown->run.Total();
         int done = 0;
         for (const auto& t : m_shown->episodes) done += static_cast<int>(t.size());
@@ -503,14 +504,15 @@ void ImproveView::DrawCanvas(ViewHost& host) {
     widgets::RecordItem(Name() + "/live");
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     // The picture on top, the plots under it side by side (stacked when narrow).
-    const float picture_h = std::max(120.0f, avail.y * 0.48f);
+    const float picture_h = std::max(110.0f, avail.y * 0.40f);
     ImGui::BeginChild("##improve_picture", ImVec2(0, picture_h), false, ImGuiWindowFlags_NoScrollbar);
     DrawEnvironment(host, ImGui::GetContentRegionAvail());
     ImGui::EndChild();
     const ImVec2 rest = ImGui::GetContentRegionAvail();
     const bool side = rest.x >= 520.0f;
     const float plot_w = side ? (rest.x - ImGui::GetStyle().ItemSpacing.x) * 0.5f : rest.x;
-    const float plot_h = side ? rest.y : (rest.y - ImGui::GetStyle().ItemSpacing.y) * 0.5f;
+    // A small window scrolls the canvas rather than squeezing the plots away.
+    const float plot_h = std::max(150.0f, side ? rest.y : (rest.y - ImGui::GetStyle().ItemSpacing.y) * 0.5f);
     ImGui::BeginChild("##improve_returns", ImVec2(plot_w, plot_h), false, ImGuiWindowFlags_NoScrollbar);
     DrawReturnsPlot(ImGui::GetContentRegionAvail());
     ImGui::EndChild();

@@ -41,7 +41,7 @@ void MarkerView::DrawEnvironment(ViewHost&, ImVec2 size) {
 bool MarkerView::DrawExtraPlot(ViewHost&, ImVec2 size) {
     ImGui::TextDisabled("RETURN PER ORDERING");
     ImGui::SameLine();
-    ImGui::TextDisabled("model episodes, mean \u00B1 sd over trials");
+    ImGui::TextDisabled("mean \u00B1 sd");
     widgets::RecordItem("marker/orderings");
     // The finished runs of this session, and the one shown when it is not among them.
     std::vector<const Shown*> runs;
