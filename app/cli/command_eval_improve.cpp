@@ -15,7 +15,7 @@
 #include "app/cli/open_store.h"
 #include "app/cli/options.h"
 #include "app/cli/progress_line.h"
-#include "app/model_factory.h"
+#include "app/models/model_factory.h"
 #include "app/snapshot.h"
 #include "app/store/experiment_store.h"
 #include "app/sweep/arc_sweep.h"
