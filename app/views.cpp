@@ -3,6 +3,7 @@
 #include "app/views/complete_sinusoid.h"
 #include "app/views/complete_sinusoid_sweep.h"
 #include "app/views/complete_sweeping.h"
+#include "app/views/clicker/clicker_view.h"
 #include "app/views/pcfg_sweep_view.h"
 #include "app/views/pcfg_view.h"
 
@@ -23,6 +24,7 @@ std::vector<std::unique_ptr<View>> CreateViews() {
     views.push_back(std::make_unique<SweepingView>());
     views.push_back(std::make_unique<PcfgView>());
     views.push_back(std::make_unique<PcfgSweepView>());
+    views.push_back(std::make_unique<ClickerView>());
     return views;
 }
 

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/command_eval_arc.h"
+#include "app/cli/command_eval_clicker.h"
 #include "app/cli/command_eval_complete.h"
 #include "app/cli/command_eval_pcfg.h"
 #include "app/cli/command_gui.h"
@@ -35,6 +36,7 @@ int RunCli(int argc, char** argv) {
     AddEvalArcCommands(cli);
     AddEvalCompleteCommands(cli);
     AddEvalPcfgCommands(cli);
+    AddEvalClickerCommands(cli);
     AddRunsCommands(cli);
     AddTokenizeCommands(cli);
 
