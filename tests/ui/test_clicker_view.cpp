@@ -118,8 +118,7 @@ TEST_CASE("clicker view: a run started in the window is stored as it goes and re
     ui.Click("clicker/reset");
     ui.Click("clicker/pause");  // resume
     CHECK_FALSE(view->Paused());
-    // 3 steps of scene time, a press in each.
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < 4; ++i) {  // the first takes move 0 (due at 0 s), each next one finalises a move
         view->Press("test");
         view->Advance(*ui.wb, view->Loop().TimeLeftInStep());
     }

@@ -91,6 +91,8 @@ void ClickerView::Reset(ViewHost& host) {
     m_stored = 0;
     m_store_failed = false;
     m_scripted_steps = 0;
+    m_list_runs = true;  // a stored run: the navigator lists the store
+    m_runs_loaded = false;
     host.SetStatus("new clicker run: it is stored from its first reward decision; Resume (or Space) to start");
 }
 
@@ -198,8 +200,9 @@ void ClickerView::Advance(ViewHost& host, double seconds) {
             PollModel(host);  // a built-in has answered already
             if (m_loop->WaitingForModel()) break;  // a server: the clock waits for it
         }
-        if (left <= 0.0) break;
+        // A step due exactly now is taken even by Advance(0).
         left = m_loop->Advance(left);
+        if (!m_loop->WaitingForModel()) break;  // all of `seconds` used
     }
     StoreTuples(host);
 }
@@ -315,7 +318,7 @@ void ClickerView::DrawControls(ViewHost& host) {
                                                        : static_cast<int>((loop.StepsTaken() - 1) % static_cast<std::uint64_t>(loop.StepsPerEpisode())) + 1;
     char overlay[96];
     if (loop.WaitingForModel()) std::snprintf(overlay, sizeof overlay, "the model is choosing move %llu", static_cast<unsigned long long>(loop.StepsTaken()));
-    else std::snprintf(overlay, sizeof overlay, "move %d of %d: %.1f s left to reward it", step_in_episode, loop.StepsPerEpisode(), left);
+    else std::snprintf(overlay, sizeof overlay, "move %d/%d: %.1f s left", step_in_episode, loop.StepsPerEpisode(), left);
     ImGui::PushStyleColor(ImGuiCol_PlotHistogram, loop.PendingTuple() && loop.PendingTuple()->reward ? Colour(kRewardColour) : ImVec4(0.35f, 0.6f, 0.95f, 1.0f));
     ImGui::ProgressBar(fraction, ImVec2(-1, line), overlay);
     ImGui::PopStyleColor();
@@ -335,15 +338,20 @@ void ClickerView::DrawControls(ViewHost& host) {
     widgets::RecordItem("clicker/reset");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("a new run with the inspector's settings");
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(std::min(140.0f, ImGui::GetContentRegionAvail().x * 0.3f));
+    ImGui::SetNextItemWidth(std::clamp(ImGui::GetContentRegionAvail().x * 0.45f, 60.0f, 140.0f));
     float speed = static_cast<float>(m_settings.speed);
-    if (ImGui::SliderFloat("##speed", &speed, 0.25f, 4.0f, "speed %.2fx")) {
+    if (ImGui::SliderFloat("##speed", &speed, 0.25f, 4.0f, "%.2fx")) {
         m_settings.speed = std::clamp(static_cast<double>(speed), 0.25, 4.0);
         m_edit.speed = m_settings.speed;
     }
     widgets::RecordItem("clicker/speed");
-    ImGui::SameLine();
-    ImGui::TextDisabled("t %.1f s", loop.Now());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("speed of the scene clock");
+    char clock[48];
+    std::snprintf(clock, sizeof clock, "scene time %.1f s", loop.Now());
+    if (ImGui::GetContentRegionAvail().x - ImGui::GetItemRectSize().x > ImGui::CalcTextSize(clock).x + 16) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("%s", clock);
+    }
 }
 
 void ClickerView::DrawCanvas(ViewHost& host) {
@@ -361,10 +369,10 @@ void ClickerView::DrawCanvas(ViewHost& host) {
 
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float legend_h = ImGui::GetTextLineHeightWithSpacing();
-    const float strip_w = 56.0f;
-    const bool wide = avail.x >= 1.45f * (avail.y - legend_h) + strip_w;
-    float side = wide ? avail.y - legend_h : std::min(avail.x - strip_w - 8.0f, (avail.y - legend_h) * 0.62f);
-    side = std::max(60.0f, std::min(side, avail.x - strip_w - 8.0f));
+    const float strip_w = 60.0f;
+    // The table (square) and its height strip on the left, the plot beside them.
+    float side = std::min(avail.y - legend_h, (avail.x - strip_w) * 0.55f);
+    side = std::max(60.0f, side);
     ImGui::BeginGroup();
     DrawTable(ImVec2(side, side));
     ImGui::SameLine(0, 6);
@@ -388,9 +396,8 @@ void ClickerView::DrawCanvas(ViewHost& host) {
     key(kRewardColour, "rewarded move", true);
     ImGui::NewLine();
     ImGui::EndGroup();
-    const ImVec2 plot_size = wide ? ImVec2(0, side) : ImVec2(0, 0);
-    if (wide) ImGui::SameLine(0, 10);
-    DrawDistancePlot(plot_size);
+    ImGui::SameLine(0, 10);
+    DrawDistancePlot(ImVec2(0, side + legend_h));
 }
 
 void ClickerView::DrawTable(ImVec2 size) {
@@ -451,17 +458,18 @@ void ClickerView::DrawHeightStrip(ImVec2 size) {
     ImGui::Dummy(size);
     widgets::RecordItem("clicker/height");
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const float label_h = ImGui::GetTextLineHeight() + 4;
-    const ImVec2 a0(p0.x + 22, p0.y + label_h), a1(p0.x + size.x - 4, p0.y + size.y);
+    const float line_h = ImGui::GetTextLineHeight();
+    const float label_w = ImGui::CalcTextSize("300").x + 6;
+    const ImVec2 a0(p0.x + label_w, p0.y + 1.5f * line_h + 2), a1(p0.x + size.x - 4, p0.y + size.y - 0.5f * line_h);
     dl->AddRectFilled(a0, a1, kTableColour, 3.0f);
-    dl->AddText(ImVec2(p0.x + 2, p0.y), kDim, "height");
+    dl->AddText(ImVec2(p0.x + 2, p0.y), kDim, "z");
     const double top = s.effector.z > 110 || c.block_height > 110 ? kObservationMax : 120.0;
     auto y = [&](double z) { return a1.y - static_cast<float>(z / top) * (a1.y - a0.y); };
     for (double z = 0; z <= top; z += top > 200 ? 100 : 40) {
         char b[16];
         std::snprintf(b, sizeof b, "%.0f", z);
         dl->AddLine(ImVec2(a0.x - 3, y(z)), ImVec2(a0.x, y(z)), kDim);
-        dl->AddText(ImVec2(p0.x, y(z) - ImGui::GetTextLineHeight() * 0.5f), kDim, b);
+        dl->AddText(ImVec2(a0.x - 4 - ImGui::CalcTextSize(b).x, y(z) - line_h * 0.5f), kDim, b);
     }
     dl->AddRectFilled(ImVec2(a0.x + 4, y(c.block_height)), ImVec2(a1.x - 4, a1.y), IM_COL32(235, 150, 60, 150));
     const float ey = y(std::min(s.effector.z, top));
@@ -475,7 +483,7 @@ void ClickerView::DrawDistancePlot(ImVec2 size) {
     for (std::size_t i = 0; i < d.size(); ++i) xs[i] = static_cast<double>(i + 1);
     widgets::PlotOptions options;
     options.x_label = "episode";
-    options.y_label = "block to target at the episode's end";
+    options.y_label = "block to target, episode end";
     options.fit_y_min = 0.0;
     if (d.empty()) {
         m_plot.x_min = 0.5;
@@ -566,8 +574,11 @@ void ClickerView::DrawPromptPane(ViewHost& host) {
     if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(m_context.prompt.c_str());
     ImGui::SameLine();
     ImGui::TextDisabled("%d tokens (%s)", m_context.tokens, ClickerTokenCountName(m_context.counted_by));
-    ImGui::BeginChild("##clicker_prompt_text", ImVec2(0, 0), true);
-    complete_ui::MonoText(host, m_context.prompt);
+    ImGui::BeginChild("##clicker_prompt_text", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar);
+    // One tuple a line, unwrapped: a wrapped tuple would read as two.
+    if (host.Fonts().mono) ImGui::PushFont(host.Fonts().mono);
+    ImGui::TextUnformatted(m_context.prompt.c_str());
+    if (host.Fonts().mono) ImGui::PopFont();
     widgets::RecordItem("clicker/prompt");
     ImGui::EndChild();
     ImGui::EndChild();
@@ -577,9 +588,9 @@ void ClickerView::DrawPromptPane(ViewHost& host) {
     int positives = 0;
     for (const ClickerTuple& t : m_loop->Tuples()) positives += t.reward;
     const int negatives = static_cast<int>(m_loop->Tuples().size()) - positives;
+    ImGui::PushTextWrapPos(0);
     ImGui::Text("kept %d negatives (0) and %d positives (1)", m_context.negatives, m_context.positives);
     ImGui::TextDisabled("of %d and %d so far", negatives, positives);
-    ImGui::PushTextWrapPos(0);
     if (positives == 0)
         ImGui::TextColored(kAmber, "No positives yet: the prompt holds the %d most recent negatives only, so the model "
                                    "sees the format and what earned no click.",
