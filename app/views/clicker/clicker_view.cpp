@@ -348,7 +348,8 @@ void ClickerView::DrawControls(ViewHost& host) {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("speed of the scene clock");
     char clock[48];
     std::snprintf(clock, sizeof clock, "scene time %.1f s", loop.Now());
-    if (ImGui::GetContentRegionAvail().x - ImGui::GetItemRectSize().x > ImGui::CalcTextSize(clock).x + 16) {
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    if (right - ImGui::GetItemRectMax().x > ImGui::CalcTextSize(clock).x + 2 * ImGui::GetStyle().ItemSpacing.x) {
         ImGui::SameLine();
         ImGui::TextDisabled("%s", clock);
     }
@@ -369,14 +370,19 @@ void ClickerView::DrawCanvas(ViewHost& host) {
 
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float legend_h = ImGui::GetTextLineHeightWithSpacing();
-    const float strip_w = 60.0f;
-    // The table (square) and its height strip on the left, the plot beside them.
-    float side = std::min(avail.y - legend_h, (avail.x - strip_w) * 0.55f);
+    const bool narrow = avail.x < 500.0f;
+    const float strip_w = narrow ? 44.0f : 60.0f;
+    // The table (square) and its height strip on the left, the plot beside them
+    // (a narrow canvas gives the plot more of its width, so that it still draws).
+    float side = std::min(avail.y - legend_h, (avail.x - strip_w) * (narrow ? 0.42f : 0.55f));
     side = std::max(60.0f, side);
     ImGui::BeginGroup();
     DrawTable(ImVec2(side, side));
     ImGui::SameLine(0, 6);
     DrawHeightStrip(ImVec2(strip_w, side));
+    ImGui::EndGroup();
+    ImGui::SameLine(0, 10);
+    DrawDistancePlot(ImVec2(0, side));
     // The legend of the table.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     auto key = [&](ImU32 colour, const char* label, bool ring) {
@@ -395,9 +401,6 @@ void ClickerView::DrawCanvas(ViewHost& host) {
     key(kTargetColour, "target", true);
     key(kRewardColour, "rewarded move", true);
     ImGui::NewLine();
-    ImGui::EndGroup();
-    ImGui::SameLine(0, 10);
-    DrawDistancePlot(ImVec2(0, side + legend_h));
 }
 
 void ClickerView::DrawTable(ImVec2 size) {
@@ -445,9 +448,11 @@ void ClickerView::DrawTable(ImVec2 size) {
     dl->AddCircle(e, mark + 1.0f, IM_COL32(255, 255, 255, 200), 0, 1.0f);
     if (m_flash > 0) dl->AddCircle(e, mark + 6.0f, kRewardColour, 0, 3.0f);
     char b[64];
-    std::snprintf(b, sizeof b, "block to target %.1f", loop.Scene().BlockToTarget());
+    std::snprintf(b, sizeof b, size.x < 200 ? "to target %.1f" : "block to target %.1f", loop.Scene().BlockToTarget());
+    dl->PushClipRect(p0, p1, true);
     dl->AddText(ImVec2(p0.x + 6, p0.y + 4), kText, b);
-    dl->AddText(ImVec2(p0.x + 6, p1.y - ImGui::GetTextLineHeight() - 4), kDim, "top view, x-y (0..300)");
+    dl->AddText(ImVec2(p0.x + 6, p1.y - ImGui::GetTextLineHeight() - 4), kDim, size.x < 200 ? "top view" : "top view, x-y (0..300)");
+    dl->PopClipRect();
 }
 
 void ClickerView::DrawHeightStrip(ImVec2 size) {
@@ -483,7 +488,7 @@ void ClickerView::DrawDistancePlot(ImVec2 size) {
     for (std::size_t i = 0; i < d.size(); ++i) xs[i] = static_cast<double>(i + 1);
     widgets::PlotOptions options;
     options.x_label = "episode";
-    options.y_label = "block to target, episode end";
+    options.y_label = ImGui::GetContentRegionAvail().x < 240 ? "end distance" : "block to target, episode end";
     options.fit_y_min = 0.0;
     if (d.empty()) {
         m_plot.x_min = 0.5;
