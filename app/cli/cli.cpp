@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/command_eval_arc.h"
+#include "app/cli/command_eval_clicker.h"
 #include "app/cli/command_eval_complete.h"
 #include "app/cli/command_eval_improve.h"
 #include "app/cli/command_eval_pcfg.h"
@@ -37,6 +38,7 @@ int RunCli(int argc, char** argv) {
     AddEvalCompleteCommands(cli);
     AddEvalPcfgCommands(cli);
     AddEvalImproveCommands(cli);
+    AddEvalClickerCommands(cli);
     AddRunsCommands(cli);
     AddTokenizeCommands(cli);
 
