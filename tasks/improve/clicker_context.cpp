@@ -79,7 +79,7 @@ std::optional<ClickerObservation> ParseObservation(std::string_view text) {
 
 }  // namespace
 
-TokenCounter TokenizerCounter(const Tokenizer& tokenizer) {
+ClickerTokenCounter TokenizerCounter(const Tokenizer& tokenizer) {
     return [&tokenizer](std::string_view text) { return static_cast<int>(tokenizer.Count(text)); };
 }
 

@@ -42,16 +42,16 @@ namespace gpm {
 
 class Tokenizer;
 
-using TokenCounter = std::function<int(std::string_view)>;
+using ClickerTokenCounter = std::function<int(std::string_view)>;
 // Counts with the tokenizer, which must outlive the counter.
-TokenCounter TokenizerCounter(const Tokenizer& tokenizer);
+ClickerTokenCounter TokenizerCounter(const Tokenizer& tokenizer);
 // The documented estimate (pieces of SplitPieces).
 int EstimateClickerTokens(std::string_view text);
 
 struct ClickerContextOptions {
     int token_budget = 1024;  // the paper's context limit for CartPole; 16..1000000
     int negatives_without_positives = 4;  // 0..1000
-    TokenCounter count_tokens;            // empty: the estimate
+    ClickerTokenCounter count_tokens;            // empty: the estimate
 };
 // Throws InputError naming `where`.field.
 void ValidateClickerContextOptions(const ClickerContextOptions& options, const char* where = "context");
