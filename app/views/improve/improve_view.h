@@ -130,7 +130,7 @@ protected:
     virtual void DrawEnvironment(ViewHost& host, ImVec2 size) = 0;
     // A second plot beside the returns (CartPole: pole angle over time; Grid: max so
     // far; Marker: return per ordering). False = none.
-    virtual bool DrawExtraPlot(ViewHost& host, ImVec2 size) { return false; }
+    virtual bool DrawExtraPlot(ViewHost& /*host*/, ImVec2 /*size*/) { return false; }
     // Environment settings in the inspector (above the run's).
     virtual void DrawEnvironmentInspector(ViewHost&) {}
     // Scene fields of the environment: Read throws InputError and returns what to
