@@ -17,13 +17,27 @@ struct Projected {
 };
 
 // One projection; returns the hovered line or -1.
+PlotStyle StartStyle() {
+    PlotStyle style;
+    style.colour = kStart;
+    style.marker_radius = 4.0f;
+    return style;
+}
+
+PlotStyle GoalStyle() {
+    PlotStyle style;
+    style.colour = kGoal;
+    style.marker_radius = 6.0f;
+    return style;
+}
+
 int Projection(const char* id, const MarkerView& view, const std::vector<Projected>& lines, PlotState& state,
                ImVec2 size, const char* y_label, int axis) {
     PlotOptions options;
     options.x_label = "x";
     options.y_label = y_label;
     options.equal_aspect = true;
-    options.legend = size.x >= 180.0f && size.y >= 120.0f;
+    options.legend = false;  // the strip under the projections: inside, it covers the paths
     if (!BeginPlot(id, size, state, options)) return -1;
     const double span = std::max(1, view.scale_max - view.scale_min);
     for (size_t i = 0; i < lines.size(); ++i) {
@@ -49,14 +63,8 @@ int Projection(const char* id, const MarkerView& view, const std::vector<Project
     }
     const double start_a = view.start.x, start_b = axis == 1 ? view.start.y : view.start.z;
     const double goal_a = view.goal.x, goal_b = axis == 1 ? view.goal.y : view.goal.z;
-    PlotStyle start_style;
-    start_style.colour = kStart;
-    start_style.marker_radius = 4.0f;
-    PlotScatter("start", &start_a, &start_b, 1, start_style);
-    PlotStyle goal_style;
-    goal_style.colour = kGoal;
-    goal_style.marker_radius = 6.0f;
-    PlotScatter("cup (goal)", &goal_a, &goal_b, 1, goal_style);
+    PlotScatter("start", &start_a, &start_b, 1, StartStyle());
+    PlotScatter("cup (goal)", &goal_a, &goal_b, 1, GoalStyle());
     const PlotResult r = EndPlot();
     // Series 0..n-1 are the paths, n..2n-1 their ends.
     const int n = static_cast<int>(lines.size());
@@ -113,6 +121,8 @@ MarkerDrawResult DrawMarkerTrajectories(const char* id, const MarkerView& view, 
     const float spacing = ImGui::GetStyle().ItemSpacing.x;
     const float scale_w = std::max(ImGui::CalcTextSize("return").x, 14.0f + 5.0f + ImGui::CalcTextSize("100").x) + 8.0f;
     const bool stacked = size.x < 420.0f;
+    const float strip_h = ImGui::GetTextLineHeightWithSpacing();
+    size.y = std::max(size.y - strip_h, 60.0f);
     const float plots_w = std::max(size.x - scale_w - spacing, 60.0f);
     const ImVec2 one = stacked ? ImVec2(plots_w, (size.y - ImGui::GetStyle().ItemSpacing.y) * 0.5f)
                                : ImVec2((plots_w - spacing) * 0.5f, size.y);
@@ -126,6 +136,7 @@ MarkerDrawResult DrawMarkerTrajectories(const char* id, const MarkerView& view, 
     ImGui::SameLine();
     ColourScale(view, ImVec2(scale_w, size.y));
     ImGui::EndGroup();
+    LegendStrip({{"start", StartStyle()}, {"cup (goal)", GoalStyle()}});
     ImGui::PopID();
     result.hovered_line = hovered;
     return result;
