@@ -123,7 +123,11 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
         }
         if (entries.empty()) ImGui::TextDisabled("No entries yet");
 
-        for (int i = 0; i < static_cast<int>(entries.size()); ++i) {
+        // Only the rows in view are laid out: a run's buffer can hold hundreds.
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(entries.size()));
+        while (clipper.Step())
+        for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
             const ContextEntry& e = entries[static_cast<size_t>(i)];
             ImGui::PushID(e.id);
             bool included = e.included;
