@@ -123,11 +123,22 @@ bool CartPoleView::DrawExtraPlot(ViewHost&, ImVec2 size) {
     if (key != m_angle_key) {
         m_angle_key = key;
         m_angle_cache.clear();
-        for (const EpisodeRecord& e : episodes) {
-            std::vector<double> angles;
-            for (int i = 0; i < e.trajectory.StateCount(); ++i)
+        m_angle_steps.clear();
+        // The newest episodes in full; older ones, drawn faint, every third step (and
+        // their last): hundreds of overlaid lines are what a frame spends its time on.
+        constexpr size_t kFullDetail = 40;
+        for (size_t j = 0; j < episodes.size(); ++j) {
+            const EpisodeRecord& e = episodes[j];
+            const int stride = j + kFullDetail >= episodes.size() ? 1 : 3;
+            std::vector<double> angles, steps;
+            const int count = e.trajectory.StateCount();
+            for (int i = 0; i < count; i = (i + stride < count || i == count - 1) ? i + stride : count - 1) {
                 angles.push_back(widgets::CartPoleThetaFromObservation(e.trajectory.State(i)[0]) * kDegrees);
+                steps.push_back(i);
+                if (i == count - 1) break;
+            }
             m_angle_cache.push_back(std::move(angles));
+            m_angle_steps.push_back(std::move(steps));
         }
     }
     widgets::PlotOptions options;
@@ -147,7 +158,8 @@ bool CartPoleView::DrawExtraPlot(ViewHost&, ImVec2 size) {
         style.colour = widgets::WithAlpha(random ? IM_COL32(190, 190, 200, 255) : IM_COL32(86, 168, 255, 255),
                                           0.08f + 0.82f * t * t);
         style.thickness = i == m_episode ? 2.5f : 1.0f;
-        widgets::PlotLine(random ? "random##r" : "model##m", a.data(), static_cast<int>(a.size()), 0, 1, style);
+        const std::vector<double>& steps = m_angle_steps[static_cast<size_t>(i)];
+        widgets::PlotLine(random ? "random##r" : "model##m", steps.data(), a.data(), static_cast<int>(a.size()), style);
     }
     widgets::EndPlot();
     return true;

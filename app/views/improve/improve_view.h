@@ -238,7 +238,8 @@ private:
     int m_frame = 0;
     bool m_playing = false;
     widgets::PlotState m_angle_plot;
-    std::vector<std::vector<double>> m_angle_cache;  // per episode: pole angle per step (degrees)
+    std::vector<std::vector<double>> m_angle_cache;  // per episode: pole angle (degrees) at m_angle_steps
+    std::vector<std::vector<double>> m_angle_steps;
     std::string m_angle_key;
 };
 
