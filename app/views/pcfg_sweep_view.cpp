@@ -552,7 +552,7 @@ void PcfgSweepView::DrawCanvas(ViewHost& host) {
     DrawRunColumn(host, m_compare, avail.x - half - spacing, h, "##runB");
 }
 
-void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float height, const char* id) {
+void PcfgSweepView::DrawRunColumn(ViewHost& /*host*/, int index, float width, float height, const char* id) {
     const Shown& s = m_runs[static_cast<size_t>(index)];
     const PcfgRunSpec& spec = s.run->spec;
     ImGui::BeginChild(id, ImVec2(width, height), false);
