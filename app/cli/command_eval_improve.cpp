@@ -182,8 +182,7 @@ int RunEvalImprove(const ImproveCliOptions& o) {
             model.endpoint = o.endpoint;
             model.api_key_env = o.api_key_env;
             if (o.concurrency > 0) model.concurrency = o.concurrency;
-            std::vector<ImproveRun> runs;
-            for (const auto& [order, labels] : conditions) {
+            const auto spec_of = [&](BufferOrder order, bool labels) {
                 ImproveRunSpec spec;
                 spec.environment = o.task;
                 spec.model = model;
@@ -197,6 +196,10 @@ int RunEvalImprove(const ImproveCliOptions& o) {
                 spec.concurrency = o.concurrency;
                 spec.params.temperature = o.temperature;
                 spec.params.seed = o.seed;
+                return spec;
+            };
+            for (const auto& [order, labels] : conditions) {
+                const ImproveRunSpec spec = spec_of(order, labels);
                 try {
                     PlanImproveRun(spec);
                 } catch (const InputError& e) {
@@ -208,20 +211,7 @@ int RunEvalImprove(const ImproveCliOptions& o) {
                 }
             }
             for (const auto& [order, labels] : conditions) {
-                ImproveRunSpec spec;
-                spec.environment = o.task;
-                spec.model = model;
-                spec.episodes = o.episodes;
-                spec.random_episodes = o.random_episodes;
-                spec.trials = o.trials;
-                spec.seed = o.seed;
-                spec.ordering = order;
-                spec.reward_labels = labels;
-                spec.token_budget = o.budget;
-                spec.concurrency = o.concurrency;
-                spec.params.temperature = o.temperature;
-                spec.params.seed = o.seed;
-                ImproveRun run = CreateImproveRun(store, spec);
+                ImproveRun run = CreateImproveRun(store, spec_of(order, labels));
                 last_id = run.run.id;
                 if (summaries.size() > 0) std::printf("\n");
                 code = RunOne(run, {}, o, store, summaries);

@@ -1,6 +1,7 @@
 #pragma once
 // Numbers as people read them in the UI and the CLI: counts with thousands
-// separators (16238 -> "16,238") and a mean with its spread ("12.3 ± 4.5").
+// separators (16238 -> "16,238"), a mean with its spread ("12.3 ± 4.5"), and a
+// value as a person typed it ("0.25", "600", not std::to_string's "0.250000").
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,6 +9,12 @@
 #include <vector>
 
 namespace gpm {
+
+inline std::string Typed(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
 
 inline std::string WithCommas(long long n) {
     const std::string digits = std::to_string(n < 0 ? -n : n);

@@ -4,18 +4,12 @@
 #include <cstdio>
 
 #include "tasks/core/error.h"
+#include "tasks/core/number_text.h"
 #include "tasks/core/rng.h"
 
 namespace gpm {
 
 namespace {
-
-// "0.25", "600", "1e+03": what a person typed, not std::to_string's "0.250000".
-std::string Num(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
 
 // Distinct streams of the loop's seed, so exploring, falling back and seeding
 // requests never share numbers.
@@ -27,7 +21,7 @@ std::int64_t ToMicroseconds(double seconds) { return static_cast<std::int64_t>(s
 
 void RequireSeconds(double value, double lo, double hi, const char* field) {
     if (!std::isfinite(value) || value < lo || value > hi) {
-        throw InputError(std::string(field) + ": " + Num(value) + " is outside " + Num(lo) + ".." + Num(hi) +
+        throw InputError(std::string(field) + ": " + Typed(value) + " is outside " + Typed(lo) + ".." + Typed(hi) +
                          " seconds");
     }
 }
@@ -72,7 +66,7 @@ std::int64_t ClickerLoop::StepTimeUs(std::uint64_t step) const {
 
 double ClickerLoop::Advance(double seconds) {
     if (!std::isfinite(seconds) || seconds < 0.0) {
-        throw InputError("seconds: " + Num(seconds) + " must be a finite number >= 0");
+        throw InputError("seconds: " + Typed(seconds) + " must be a finite number >= 0");
     }
     std::int64_t budget = ToMicroseconds(seconds);
     while (true) {
@@ -197,8 +191,8 @@ ClickerLoop ClickerLoop::Rebuild(const ClickerLoopConfig& config, std::span<cons
         const std::string where = "tuples[" + std::to_string(i) + "]";
         const std::int64_t due = loop.StepTimeUs(i);
         if (!std::isfinite(tuple.time) || std::llabs(ToMicroseconds(tuple.time) - due) > 1000) {
-            throw InputError(where + ".time: " + Num(tuple.time) + " s, expected " +
-                             Num(static_cast<double>(due) / kMicro) + " s for step " + std::to_string(i) +
+            throw InputError(where + ".time: " + Typed(tuple.time) + " s, expected " +
+                             Typed(static_cast<double>(due) / kMicro) + " s for step " + std::to_string(i) +
                              " (another step or episode length?)");
         }
         const int episode = static_cast<int>(i / loop.m_steps_per_episode);

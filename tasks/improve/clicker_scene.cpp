@@ -6,18 +6,12 @@
 #include <string>
 
 #include "tasks/core/error.h"
+#include "tasks/core/number_text.h"
 #include "tasks/core/rng.h"
 
 namespace gpm {
 
 namespace {
-
-// "0.25", "600", "1e+03": what a person typed, not std::to_string's "0.250000".
-std::string Num(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
 
 constexpr double kWorkspace = kObservationMax;
 // Substep length of the contact walk: small against the block so no move tunnels
@@ -26,14 +20,14 @@ constexpr double kSubstep = 1.0;
 
 void RequireRange(double value, double lo, double hi, const char* where, const char* field) {
     if (!std::isfinite(value) || value < lo || value > hi) {
-        throw InputError(std::string(where) + "." + field + ": " + Num(value) + " is outside " + Num(lo) + ".." + Num(hi));
+        throw InputError(std::string(where) + "." + field + ": " + Typed(value) + " is outside " + Typed(lo) + ".." + Typed(hi));
     }
 }
 
 void RequirePositive(double value, double hi, const char* where, const char* field) {
     if (!std::isfinite(value) || value <= 0.0 || value > hi) {
-        throw InputError(std::string(where) + "." + field + ": " + Num(value) + " must be greater than 0 and at most " +
-                         Num(hi));
+        throw InputError(std::string(where) + "." + field + ": " + Typed(value) + " must be greater than 0 and at most " +
+                         Typed(hi));
     }
 }
 

@@ -77,18 +77,7 @@ int ImproveView::RandomEpisodesOfRun() const {
 }
 
 OnlineSettings ImproveView::SettingsOf(int trial) const {
-    if (m_shown) return ImproveTrialSettings(m_shown->run.spec, trial);
-    OnlineSettings s;
-    s.task = m_task;
-    s.seed = m_params.seed;
-    s.trial = trial;
-    s.random_episodes = m_params.random_episodes;
-    s.model_episodes = m_params.episodes;
-    s.token_budget = m_params.budget;
-    s.order = m_params.ordering;
-    s.reward_labels = m_params.labels;
-    s.cartpole_target = m_params.target;
-    return s;
+    return ImproveTrialSettings(m_shown ? m_shown->run.spec : ParamsSpec(), trial);
 }
 
 const std::vector<EpisodeRecord>& ImproveView::ShownEpisodes() const {
@@ -103,9 +92,17 @@ std::string ImproveView::Provenance() const {
 }
 
 ImproveRunSpec ImproveView::SpecOf(ViewHost& host) const {
+    ImproveRunSpec spec = ParamsSpec();
+    spec.model = host.CurrentModelSpec();
+    spec.model.name = m_params.model;
+    spec.params.temperature = host.PanelModel().temperature;
+    spec.params.seed = host.PanelModel().seed;
+    return spec;
+}
+
+ImproveRunSpec ImproveView::ParamsSpec() const {
     ImproveRunSpec spec;
     spec.environment = m_task;
-    spec.model = host.CurrentModelSpec();
     spec.model.name = m_params.model;
     spec.episodes = m_params.episodes;
     spec.random_episodes = m_params.random_episodes;
@@ -115,8 +112,6 @@ ImproveRunSpec ImproveView::SpecOf(ViewHost& host) const {
     spec.reward_labels = m_params.labels;
     spec.token_budget = m_params.budget;
     spec.cartpole_target = m_params.target;
-    spec.params.temperature = host.PanelModel().temperature;
-    spec.params.seed = host.PanelModel().seed;
     return spec;
 }
 
@@ -128,6 +123,10 @@ void ImproveView::Start(ViewHost& host) {
         }
         return;
     }
+    StartNewRun(host, false);
+}
+
+void ImproveView::StartNewRun(ViewHost& host, bool paused) {
     ExperimentStore* store = host.Store();
     if (!store) return;
     Shown shown;
@@ -138,7 +137,7 @@ void ImproveView::Start(ViewHost& host) {
     } catch (const std::exception& e) {
         return host.SetError(std::string("cannot run: ") + e.what());
     }
-    Launch(host, std::move(shown), {}, false, false);
+    Launch(host, std::move(shown), {}, paused, false);
 }
 
 void ImproveView::Pause() {
@@ -147,17 +146,7 @@ void ImproveView::Pause() {
 
 void ImproveView::Step(ViewHost& host) {
     if (!m_job.Running()) {
-        ExperimentStore* store = host.Store();
-        if (!store) return;
-        Shown shown;
-        shown.stored = true;
-        shown.model = m_params.model;
-        try {
-            shown.run = CreateImproveRun(*store, SpecOf(host));
-        } catch (const std::exception& e) {
-            return host.SetError(std::string("cannot run: ") + e.what());
-        }
-        Launch(host, std::move(shown), {}, true, false);
+        StartNewRun(host, true);
         if (!m_job.Running()) return;
     }
     if (!m_job.Paused()) m_job.Pause();

@@ -175,7 +175,11 @@ private:
         int trial = 0;
         ImproveContextEdits edits;
     };
+    // The inspector's run; SpecOf adds the model panel's server and sampling settings.
+    ImproveRunSpec ParamsSpec() const;
     ImproveRunSpec SpecOf(ViewHost& host) const;
+    // Creates a stored run of the inspector's settings and starts it (paused: Step).
+    void StartNewRun(ViewHost& host, bool paused);
     // Starts `run` (new or resumed, with what is stored) on the job.
     void Launch(ViewHost& host, Shown shown, const std::vector<ResultRecord>& stored, bool paused, bool in_place);
     void RunSceneRun(ViewHost& host);
