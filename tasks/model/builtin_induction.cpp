@@ -483,10 +483,55 @@ std::optional<GridRule> InduceGridRule(const GridExamples& examples, const Grid&
 
 // ---- InductionModel -----------------------------------------------------------------
 
+namespace {
+
+// The answer when no rule fits a grid prompt: the text model's, when it reads as one
+// grid of a size a shape rule predicts (cut to that grid); else a grid of that size
+// (the query itself when the size is the query's, else filled with the examples'
+// commonest output symbol); else nothing. Never the text model's runaway listing.
+Completion NoRuleAnswer(const CompletionRequest& request, Completion fallback) {
+    const StructuredPrompt& s = *request.structured;
+    std::optional<GridShape> size;
+    for (const ShapeRule& rule : FitShapeRules(s.examples))
+        if ((size = rule.Apply(ShapeOf(s.query)))) break;
+    Completion out = fallback;
+    if (fallback.error.empty()) {
+        if (const auto grid = s.decode_answer(fallback.text); grid && size && ShapeOf(*grid) == *size) {
+            out.text = s.encode_answer(*grid);
+            out.finish_reason = kFinishFallback;
+            return out;
+        }
+    }
+    out.error.clear();
+    out.error_kind = ErrorKind::None;
+    out.tokens.clear();
+    if (!size || size->rows < 1 || size->cols < 1) {
+        out.text.clear();
+        out.finish_reason = kFinishAbstain;
+        return out;
+    }
+    Grid guess(size->rows, size->cols);
+    if (*size == ShapeOf(s.query)) {
+        guess = s.query;
+    } else {
+        std::array<int, 256> counts{};
+        for (const auto& e : s.examples)
+            for (const std::uint8_t cell : e.output.cells) ++counts[cell];
+        const auto commonest = std::max_element(counts.begin(), counts.end()) - counts.begin();
+        std::fill(guess.cells.begin(), guess.cells.end(), static_cast<std::uint8_t>(commonest));
+    }
+    out.text = s.encode_answer(guess);
+    out.finish_reason = kFinishGuess;
+    return out;
+}
+
+}  // namespace
+
 std::vector<Completion> InductionModel::Complete(const CompletionRequest& request) {
     const auto start = std::chrono::steady_clock::now();
     std::optional<Grid> answer;
-    if (request.structured && request.structured->encode_answer) {
+    const bool grid_prompt = request.structured && request.structured->encode_answer;
+    if (grid_prompt) {
         if (const auto rule = InduceGridRule(request.structured->examples, request.structured->query)) {
             answer = ApplyGridRule(*rule, request.structured->query);
         }
@@ -497,7 +542,10 @@ std::vector<Completion> InductionModel::Complete(const CompletionRequest& reques
         // answer, marked so that nobody takes it for an induced one.
         auto completions = NgramModel().Complete(request);
         for (auto& completion : completions) {
-            if (completion.error.empty()) completion.finish_reason = "fallback";
+            if (grid_prompt && request.structured->decode_answer && !request.structured->examples.empty())
+                completion = NoRuleAnswer(request, std::move(completion));
+            else if (completion.error.empty())
+                completion.finish_reason = kFinishFallback;
             completion.latency_ms += induce_ms;
         }
         return completions;

@@ -10,9 +10,12 @@
 //       the output shape is constant, then optionally a recolouring learnt from the
 //       examples.
 // Simpler hypotheses are tried first (InduceGridRule lists the order). When no rule
-// fits, or the prompt has no structure, it answers as builtin:ngram would on the
-// text and marks the completion with finish_reason "fallback" so the UI can say
-// that the answer is not induction's.
+// fits a grid prompt it never answers a runaway listing: builtin:ngram's text when
+// that reads as one grid of a size a shape rule predicts (finish_reason "fallback"),
+// else a grid of that size, the query itself or the commonest output symbol
+// ("guess"), else nothing ("abstain"). A prompt without structure gets ngram's
+// answer on the text ("fallback"). The UI says which, so that nobody takes such an
+// answer for an induced one.
 //
 // Each family is one Fit* function, testable on its own: it returns the rule when
 // the rule explains every example, nullopt otherwise.

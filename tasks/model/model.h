@@ -27,6 +27,9 @@ struct StructuredPrompt {
     // Writes a predicted answer exactly as the prompt's format would, so a built-in
     // answer goes through the same decoder as a server's text.
     std::function<std::string(const Grid&)> encode_answer;
+    // Reads an answer text back as the prompt's format does (nullopt when it is not
+    // one grid); set where a model may check a text answer's shape (ARC).
+    std::function<std::optional<Grid>(const std::string&)> decode_answer;
 };
 
 // Restricts what the model may answer; mapped to whatever a server supports.
@@ -76,7 +79,7 @@ ErrorKind ParseErrorKind(const std::string& name);  // Other for an unknown name
 struct Completion {
     std::string text;
     std::vector<TokenLogprob> tokens;  // where the model reports them
-    std::string finish_reason;         // "stop", "length", "error"
+    std::string finish_reason;         // "stop", "length", "error"; baselines also kFinish*
     double latency_ms = 0.0;
     int prompt_tokens = -1;            // -1 when unknown
     int completion_tokens = -1;
@@ -86,6 +89,12 @@ struct Completion {
     bool server_truncated = false;
     bool cached = false;               // answered from the experiment store, not the model
 };
+
+// Finish reasons of the built-in baselines that say how they answered: another
+// model's answer, a guess, or none at all (the text is empty).
+inline constexpr const char* kFinishFallback = "fallback";
+inline constexpr const char* kFinishGuess = "guess";
+inline constexpr const char* kFinishAbstain = "abstain";
 
 class Model {
 public:

@@ -167,6 +167,9 @@ CompletionRequest BuildArcRequest(const ArcTask& task, int test_index, const Arc
     structured.encode_answer = [format, alphabet = settings.alphabet](const Grid& grid) {
         return EncodeGrid(grid, format, alphabet) + "\n";
     };
+    structured.decode_answer = [format, alphabet = settings.alphabet](const std::string& text) {
+        return DecodeGrid(text, format, alphabet).grid;
+    };
     request.structured = std::move(structured);
     request.stop = ArcStopStrings(format, settings.alphabet);
     request.max_tokens = ArcMaxAnswerTokens(settings);
@@ -200,7 +203,9 @@ ArcTaskResult RunArcTask(const ArcTask& task, const ArcPromptSettings& settings,
         test.test_index = t;
         test.completion = FirstCompletion(model, request);
         test.prompt = std::move(request.prompt);
-        if (test.completion.error.empty()) {
+        if (test.completion.error.empty() && test.completion.finish_reason == kFinishAbstain) {
+            test.decode_error = "the model abstained: it found no rule and no output size that fits the examples";
+        } else if (test.completion.error.empty()) {
             DecodeResult decoded = DecodeGrid(test.completion.text, format, settings.alphabet);
             test.prediction = std::move(decoded.grid);
             test.decode_error = std::move(decoded.error);

@@ -348,26 +348,66 @@ TEST_CASE("builtin:induction is registered after builtin:ngram and answers throu
     CHECK(model->Complete(request)[0].finish_reason == "stop");
 }
 
-TEST_CASE("builtin:induction says it cannot: ngram's answer, finish_reason \"fallback\"") {
+TEST_CASE("builtin:induction without a rule guesses a grid of the predicted size, never a runaway listing") {
     InductionModel model;
-    // Gravity: no map of the families explains where the cells fall.
+    // Gravity: no map of the families explains where the cells fall; the output is
+    // the input's size, and ngram's text is no grid of that size.
     const ArcTask task = Demo("gravity_no_answer");
     CompletionRequest request = BuildArcRequest(task, 0, ArcPromptSettings());
     CHECK_FALSE(InduceGridRule(request.structured->examples, request.structured->query));
     const Completion completion = model.Complete(request).front();
-    CHECK(completion.finish_reason == "fallback");
+    CHECK(completion.finish_reason == "guess");
     CHECK(completion.error.empty());
-    CHECK_FALSE(completion.text.empty());
-    // Exactly ngram's text.
-    CHECK(completion.text == NgramModel().Complete(request).front().text);
+    // The guess is the query itself, written as the format writes a grid.
+    CHECK(completion.text == request.structured->encode_answer(request.structured->query));
 
-    // No structure at all: the same fallback on the text.
+    // No structure at all: ngram's answer on the text.
     CompletionRequest text;
     text.prompt = "1 2 3 1 2 3 1 2";
     text.max_tokens = 4;
     const Completion fallback = model.Complete(text).front();
     CHECK(fallback.text == " 3 1 2 3");
     CHECK(fallback.finish_reason == "fallback");
+}
+
+TEST_CASE("builtin:induction guesses a grid of the commonest output symbol when the size is not the query's") {
+    StructuredPrompt s;
+    // Each output: the input, then its first row as often as the input has rows. No
+    // map fits, the shape rule "scaled 2x1" does.
+    s.examples.push_back({GridFromRows({{1, 2}, {3, 4}}), GridFromRows({{1, 2}, {3, 4}, {1, 2}, {1, 2}})});
+    s.examples.push_back({GridFromRows({{5, 6, 7}}), GridFromRows({{5, 6, 7}, {5, 6, 7}})});
+    s.query = GridFromRows({{1, 1}, {2, 2}});
+    const GridFormat& format = *FindGridFormat("listing");
+    const Alphabet digits = Alphabet::Digits();
+    s.encode_answer = [&](const Grid& g) { return EncodeGrid(g, format, digits) + "\n"; };
+    s.decode_answer = [&](const std::string& t) { return DecodeGrid(t, format, digits).grid; };
+    CHECK_FALSE(InduceGridRule(s.examples, s.query));
+    CompletionRequest request;
+    request.structured = s;
+    // No prompt text for ngram to continue: a 4x2 grid of the commonest output
+    // symbol (1 and 2 are tied; the lower one wins).
+    request.prompt = "";
+    const Completion guess = InductionModel().Complete(request).front();
+    CHECK(guess.finish_reason == "guess");
+    CHECK(DecodeGrid(guess.text, format, digits).grid == GridFromRows({{1, 1}, {1, 1}, {1, 1}, {1, 1}}));
+}
+
+TEST_CASE("builtin:induction abstains when no output size fits the examples") {
+    StructuredPrompt s;
+    s.examples.push_back({GridFromRows({{1, 2}}), GridFromRows({{1}})});
+    s.examples.push_back({GridFromRows({{1, 2, 3}}), GridFromRows({{1, 2}, {3, 4}})});
+    s.query = GridFromRows({{4, 4}});
+    const GridFormat& format = *FindGridFormat("listing");
+    const Alphabet digits = Alphabet::Digits();
+    s.encode_answer = [&](const Grid& g) { return EncodeGrid(g, format, digits) + "\n"; };
+    s.decode_answer = [&](const std::string& t) { return DecodeGrid(t, format, digits).grid; };
+    CompletionRequest request;
+    request.prompt = "1, 2\n---\n1\n";
+    request.structured = s;
+    const Completion none = InductionModel().Complete(request).front();
+    CHECK(none.finish_reason == "abstain");
+    CHECK(none.text.empty());
+    CHECK(none.error.empty());
 }
 
 // ---- demo tasks ---------------------------------------------------------------------
@@ -383,7 +423,7 @@ TEST_CASE("builtin:induction on the demo tasks") {
     }
     // Filling rows from their first cell is no map of the families.
     const ArcTaskResult fill = RunArcTask(Demo("fill_rows"), ArcPromptSettings(), model);
-    for (const auto& test : fill.tests) CHECK(test.completion.finish_reason == "fallback");
+    for (const auto& test : fill.tests) CHECK(test.completion.finish_reason != "stop");
 
     const ArcTask corners = Demo("corners");
     const CompletionRequest request = BuildArcRequest(corners, 0, ArcPromptSettings());
@@ -400,6 +440,7 @@ TEST_CASE("builtin:induction on the ARC corpus") {
     InductionModel model;
     std::map<std::string, ArcSummary> summaries;
     std::map<std::string, int> by_fallback;
+    std::map<std::string, int> how;  // test inputs by finish reason
     const auto start = std::chrono::steady_clock::now();
     for (const auto& task : corpus->tasks) {
         const ArcTaskResult result = RunArcTask(task, ArcPromptSettings(), model);
@@ -408,6 +449,11 @@ TEST_CASE("builtin:induction on the ARC corpus") {
             return t.completion.finish_reason == "fallback";
         });
         if (result.Solved() && fallback) ++by_fallback[task.split];
+        for (const auto& t : result.tests) {
+            ++how[t.completion.finish_reason];
+            // Every answer is one grid or none: never a listing that does not decode.
+            if (t.completion.finish_reason != "abstain") CHECK_MESSAGE(t.decode_error.empty(), task.id << ": " << t.decode_error);
+        }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int solved = 0;
@@ -419,5 +465,7 @@ TEST_CASE("builtin:induction on the ARC corpus") {
         solved += summary.tasks_solved;
     }
     CHECK(solved > 0);
+    MESSAGE("answers by finish reason: stop " << how["stop"] << ", fallback " << how["fallback"] << ", guess "
+                                              << how["guess"] << ", abstain " << how["abstain"]);
     MESSAGE("builtin:induction on " << corpus->tasks.size() << " tasks: " << seconds * 1000.0 << " ms");
 }
