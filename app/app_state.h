@@ -22,8 +22,14 @@ struct LayoutState {
     float prompt_height = 230.0f;
 };
 
+// The model name while the panel is on baselines and none was chosen yet.
+inline constexpr const char* kUnchosenBaseline = "builtin:";
+
 struct ModelSettings {
     std::string name = "builtin:identity";  // builtin:NAME or openai:MODEL
+    // The model of the other kind chosen before ("" = none): switching the panel
+    // between baseline and server goes back to it instead of choosing for the user.
+    std::string other_name;
     double temperature = 0.0;
     double top_p = 1.0;
     int max_tokens = 4096;

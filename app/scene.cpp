@@ -63,6 +63,7 @@ std::string SceneToJson(const AppState& s) {
                   {"retries", s.model.retries},
                   {"context", s.model.context},
                   {"reserve", s.model.reserve}};
+    if (!s.model.other_name.empty()) j["model"]["other_name"] = s.model.other_name;
     return j.dump(2) + "\n";
 }
 
@@ -138,6 +139,7 @@ AppState SceneFromJson(const std::string& text, const std::string& label) {
 
     JsonFields model = root.Object("model");
     s.model.name = model.String("name", s.model.name);
+    s.model.other_name = model.String("other_name", "");
     s.model.temperature = model.Number("temperature", s.model.temperature, 0.0, 2.0);
     s.model.top_p = model.Number("top_p", s.model.top_p, 0.0, 1.0);
     s.model.logprobs = static_cast<int>(model.Integer("logprobs", s.model.logprobs, 0, 20));

@@ -26,6 +26,9 @@ void ApplyWorkbenchStyle() {
     c[ImGuiCol_Border] = ImVec4(0.25f, 0.26f, 0.28f, 1.0f);
     c[ImGuiCol_Header] = ImVec4(0.22f, 0.32f, 0.45f, 1.0f);
     c[ImGuiCol_TextDisabled] = ImVec4(0.60f, 0.62f, 0.65f, 1.0f);
+    // Progress bars: white text on ImGui's yellow was unreadable; this blue keeps a
+    // contrast of about 5:1 with it.
+    c[ImGuiCol_PlotHistogram] = ImVec4(0.20f, 0.45f, 0.70f, 1.0f);
 }
 
 std::unique_ptr<UiHost> UiHost::CreateOffscreen(render::Size size, std::string* error) {

@@ -154,12 +154,13 @@ void Workbench::Frame() {
         ImGui::PopStyleColor();
     }
 
-    // Sizes: keep the centre at least 200 px wide and both side panels visible.
+    // Sizes: both side panels visible, and the centre, where the pattern is, keeps at
+    // least 45% of the width (and 200 px): side panels shrink in proportion first.
     LayoutState& L = m_state.layout;
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float status_h = ImGui::GetFrameHeightWithSpacing();
     const float body_h = std::max(100.0f, avail.y - status_h);
-    const float sides_max = std::max(160.0f, avail.x - 2 * kBar - 200.0f);
+    const float sides_max = std::max(160.0f, std::min(avail.x - 2 * kBar - 200.0f, avail.x * 0.55f));
     if (L.navigator_width + L.inspector_width > sides_max) {
         const float scale = sides_max / (L.navigator_width + L.inspector_width);
         L.navigator_width *= scale;

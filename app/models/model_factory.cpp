@@ -64,7 +64,9 @@ std::unique_ptr<Model> CreateModel(const ModelSpec& spec, std::string* error) {
     if (auto model = CreateBuiltinModel(spec.name)) return model;
     std::string names;
     for (const auto& n : KnownModelNames()) names += (names.empty() ? "" : ", ") + n;
-    if (error) *error = "unknown model \"" + spec.name + "\" (built-ins: " + names + ")";
+    if (error)
+        *error = spec.name == "builtin:" ? "no built-in baseline chosen: choose one in the model panel (" + names + ")"
+                                         : "unknown model \"" + spec.name + "\" (built-ins: " + names + ")";
     return nullptr;
 }
 

@@ -169,24 +169,35 @@ void ContextBudget(Workbench& wb) {
 void DrawModelSettings(Workbench& wb) {
     ModelSettings& m = wb.State().model;
     int kind = IsServer(m) ? 1 : 0;
-    if (ImGui::RadioButton("built-in baseline", &kind, 0) && IsServer(m)) m.name = BuiltinModelNames().front();
+    // Switching the kind goes back to the model of that kind chosen before; it never
+    // picks one for the user (a first switch leaves the choice open).
+    if (ImGui::RadioButton("built-in baseline", &kind, 0) && IsServer(m)) {
+        std::swap(m.name, m.other_name);
+        if (!m.name.starts_with("builtin:")) m.name = kUnchosenBaseline;
+        wb.SetStatus(m.name == kUnchosenBaseline ? "model: choose a built-in baseline" : "model: " + m.name + ", chosen before");
+    }
     widgets::RecordItem("model/kind/builtin");
     ImGui::SameLine();
     if (ImGui::RadioButton("server", &kind, 1) && !IsServer(m)) {
-        m.name = "openai:";
+        std::swap(m.name, m.other_name);
+        if (!m.name.starts_with("openai:")) m.name = "openai:";
+        if (m.other_name == kUnchosenBaseline) m.other_name.clear();
         if (m.base_url.empty())
             if (auto k = ParseServerKind(m.preset)) m.base_url = PresetBaseUrl(*k);
+        wb.SetStatus(m.name == "openai:" ? "model: type or list the server's model" : "model: " + m.name + ", chosen before");
     }
     widgets::RecordItem("model/kind/server");
     if (kind == 0) {
         ImGui::SetNextItemWidth(-1);
-        if (ImGui::BeginCombo("##builtin", m.name.c_str())) {
+        const bool unchosen = m.name == kUnchosenBaseline;
+        if (ImGui::BeginCombo("##builtin", unchosen ? "choose a baseline..." : m.name.c_str())) {
             for (const std::string& name : BuiltinModelNames())
                 if (ImGui::Selectable(name.c_str(), name == m.name)) m.name = name;
             ImGui::EndCombo();
         }
         widgets::RecordItem("inspector/model");
         ImGui::PushTextWrapPos(0);
+        if (unchosen) ImGui::TextColored(kRed, "No baseline chosen yet: choose one above before predicting.");
         ImGui::TextDisabled("A built-in baseline: runs in process and learns only from the prompt. It is not a language model.");
         ImGui::PopTextWrapPos();
     } else {

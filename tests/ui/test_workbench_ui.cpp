@@ -204,9 +204,9 @@ TEST_CASE("a small window keeps every panel on screen") {
     UiDriver ui({}, {700, 450});
     const auto& layout = ui.wb->State().layout;
     CHECK(layout.navigator_width + layout.inspector_width <= 700 - 200);
-    ui.Click("nav/task/fill_rows");
-    CHECK(ui.Arc().SelectedTask()->id == "fill_rows");
-    // The last task is below the fold at this height: the wheel brings it up.
+    ui.Click("nav/task/corners");
+    CHECK(ui.Arc().SelectedTask()->id == "corners");
+    // The last tasks are below the fold at this height: the wheel brings them up.
     ui.IO().MousePos = ui.Where("nav/task/corners");
     ui.IO().MouseWheel = -10.0f;
     ui.Frame();
@@ -214,6 +214,8 @@ TEST_CASE("a small window keeps every panel on screen") {
     ui.Frame();
     ui.Click("nav/task/recolor");
     CHECK(ui.Arc().SelectedTask()->id == "recolor");
+    ui.Click("nav/task/fill_rows");
+    CHECK(ui.Arc().SelectedTask()->id == "fill_rows");
 }
 
 TEST_CASE("every prediction is listed in the request log") {

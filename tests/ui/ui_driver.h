@@ -100,6 +100,13 @@ public:
         Frame();
     }
 
+    // Whether the next frame draws the widget recorded as `name`.
+    bool Shows(const std::string& name) {
+        widgets::ClearItemRegistry();
+        Frame();
+        return widgets::FindRecordedItem(name) != nullptr;
+    }
+
     std::unique_ptr<UiHost> host;
     std::unique_ptr<Workbench> wb;
 };

@@ -22,6 +22,7 @@ namespace gpm {
 namespace {
 
 using ui::kGreen;
+using ui::kAmber;
 using ui::kRed;
 const ImVec4 kMergeColour(0.95f, 0.55f, 0.25f, 1.0f);
 
@@ -79,11 +80,9 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     ArcViewState& s = arc.State();
     const int t = s.test_index;
     const ArcPair& test = task.test[static_cast<size_t>(t)];
-    const ArcTaskResult* result = arc.ResultFor(task.id);
-    const ArcTestResult* tr = nullptr;
-    if (result)
-        for (const auto& r : result->tests)
-            if (r.test_index == t) tr = &r;
+    const ArcShown* shown = arc.Shown(task.id);
+    const ArcTestResult* tr = shown ? shown->Test(t) : nullptr;
+    const std::string stale = tr ? arc.StaleReason(host) : "";
 
     ImGui::Separator();
     ImGui::Text("Test input %d of %zu", t + 1, task.test.size());
@@ -124,7 +123,9 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     }
 
     const float arrow_w = ImGui::CalcTextSize(symbols::kArrow).x + ImGui::GetStyle().ItemSpacing.x * 2;
-    const float box_h = ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2 - 4.0f;
+    // Room under the grids for the verdict, and for where the answer came from.
+    const int lines_below = 2 + (tr ? 1 : 0) + (stale.empty() ? 0 : 1);
+    const float box_h = ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * lines_below - 4.0f;
     const ImVec2 box((width - 2 * arrow_w) / 3.0f - 4.0f, std::max(40.0f, box_h));
     const bool reveal = s.show_truth && test.output.has_value();
     widgets::GridViewOptions pred_options = base;
@@ -156,6 +157,11 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
                                   at / tr->prediction->cols, at % tr->prediction->cols, 100 * *lowest);
         }
         widgets::DrawGrid("prediction", *tr->prediction, box, pred_options);
+        if (!stale.empty()) {  // veiled: it answers something that is no longer on screen
+            ImVec4 veil = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+            veil.w = 0.65f;
+            ImGui::GetWindowDrawList()->AddRectFilled(ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), ImGui::GetColorU32(veil));
+        }
     } else {
         ImGui::TextDisabled("Prediction");
         ImGui::Dummy(ImVec2(box.x, 1));
@@ -165,6 +171,15 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
         ImGui::PopTextWrapPos();
     }
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + box.x);
+    if (tr) {
+        ui::WrappedText(ImGui::GetStyle().Colors[ImGuiCol_TextDisabled],
+                        shown->origin.model + (shown->run.empty() ? ", predicted (F5)" : ", run " + shown->run));
+        widgets::RecordItem("arc/origin");
+    }
+    if (!stale.empty()) {
+        ui::WrappedText(kAmber, std::string(symbols::kWarning) + " " + stale + ": F5 to predict again");
+        widgets::RecordItem("arc/stale");
+    }
     if (tr && tr->correct) {
         char verdict[128];
         if (*tr->correct) std::snprintf(verdict, sizeof verdict, "%s correct", symbols::kSolved);
@@ -175,7 +190,8 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
             std::snprintf(verdict, sizeof verdict, "%s wrong size: %dx%d, expected %dx%d", symbols::kFailed,
                           tr->prediction ? tr->prediction->rows : 0, tr->prediction ? tr->prediction->cols : 0,
                           test.output->rows, test.output->cols);
-        if (*tr->correct || tr->prediction) ui::WrappedText(*tr->correct ? kGreen : kRed, verdict);
+        const ImVec4 colour = !stale.empty() ? ImGui::GetStyle().Colors[ImGuiCol_TextDisabled] : *tr->correct ? kGreen : kRed;
+        if (*tr->correct || tr->prediction) ui::WrappedText(colour, verdict);
     }
     ImGui::PopTextWrapPos();
     ImGui::Dummy(ImVec2(box.x, 0.0f));

@@ -8,6 +8,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/models/context_budget.h"
 #include "app/views/arc/arc_panels.h"
 #include "app/views/arc/arc_view.h"
 #include "app/ui/colours.h"
@@ -46,13 +47,49 @@ void DrawBudgetLine(ArcView& arc, ViewHost& host) {
     }
 }
 
+bool NotSent(const ArcTaskResult& r) {
+    return std::any_of(r.tests.begin(), r.tests.end(), [](const ArcTestResult& t) { return t.completion.finish_reason == kOverContext; });
+}
+
 void DrawMark(const ArcTaskResult* r) {
     if (!r) ImGui::TextColored(kGrey, "%s", symbols::kNotRun);
+    else if (NotSent(*r)) ImGui::TextColored(kOverColour, "%s", symbols::kWarning);  // over the budget: never asked
     else if (std::any_of(r->tests.begin(), r->tests.end(), [](const ArcTestResult& t) { return t.completion.server_truncated; }))
         ImGui::TextColored(kRed, "%s", symbols::kWarning);  // truncated by the server: neither right nor wrong
     else if (!r->Scored()) ImGui::TextColored(kGrey, "%s", symbols::kUnscored);
     else if (r->Solved()) ImGui::TextColored(kGreen, "%s", symbols::kSolved);
     else ImGui::TextColored(kRed, "%s", symbols::kFailed);
+}
+
+// Which run the marks and counts are from, and a menu to show another.
+void DrawRunLine(ArcView& arc, ViewHost& host) {
+    const ArcShownRun& run = arc.ShownRun();
+    std::string label = "marks: no run";
+    if (!run.run.id.empty()) {
+        label = "marks: run " + run.run.id + ", " + run.run.model;
+        if (run.run.item_count > 0)
+            label += ", " + std::to_string(run.Answered()) + " of " + std::to_string(run.run.item_count) + " answered";
+    }
+    ImGui::SetNextItemWidth(-1);
+    const bool open = ImGui::BeginCombo("##run", label.c_str(), ImGuiComboFlags_HeightLarge);
+    widgets::RecordItem("nav/run");
+    if (!open && ImGui::IsItemHovered())
+        ImGui::SetTooltip("The ticks and crosses, the counts and the solved/failed filters come from this run\n"
+                          "alone (the experiment store keeps every run); choose another to compare.");
+    if (!open) return;
+    auto& runs = arc.Panels().runs;
+    if (ImGui::IsWindowAppearing()) runs = arc.RunsHere(host);  // the combo just opened
+    if (ImGui::Selectable("no run (clear the marks)", run.run.id.empty()))
+        if (const std::string error = arc.ShowRun(host, ""); !error.empty()) host.SetError(error);
+    for (const RunListing& listing : runs) {
+        const std::string item = listing.run.id + "  " + listing.run.model + "  " + std::to_string(listing.stats.done) +
+                                 "/" + std::to_string(listing.run.item_count) + ", " + std::to_string(listing.stats.solved) +
+                                 " solved, " + listing.run.status;
+        if (ImGui::Selectable(item.c_str(), listing.run.id == run.run.id))
+            if (const std::string error = arc.ShowRun(host, listing.run.id); !error.empty()) host.SetError(error);
+    }
+    if (runs.empty()) ImGui::TextDisabled("no ARC run over %s in the store yet", arc.Source().label.c_str());
+    ImGui::EndCombo();
 }
 
 }  // namespace
@@ -68,21 +105,30 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
     widgets::RecordItem("nav/filter");
 
     const std::vector<int> shown = arc.FilteredTasks();
-    int solved = 0, failed = 0, truncated = 0;
+    int solved = 0, failed = 0, truncated = 0, not_sent = 0;
     for (int index : shown) {
-        if (const ArcTaskResult* r = arc.ResultFor(arc.Source().set.tasks[static_cast<size_t>(index)].id)) {
+        if (const ArcTaskResult* r = arc.RunResultFor(arc.Source().set.tasks[static_cast<size_t>(index)].id)) {
             if (std::any_of(r->tests.begin(), r->tests.end(), [](const ArcTestResult& t) { return t.completion.server_truncated; }))
                 ++truncated;  // counted apart: not a wrong answer
+            else if (NotSent(*r)) ++not_sent;
             else if (r->Solved()) ++solved;
             else if (r->Scored()) ++failed;
         }
     }
+    DrawRunLine(arc, host);
     ImGui::TextDisabled("%zu of %zu tasks", shown.size(), arc.Source().set.tasks.size());
     if (solved + failed > 0) {
         ImGui::SameLine();
         ImGui::TextColored(kGreen, "%s %d", symbols::kSolved, solved);
         ImGui::SameLine();
         ImGui::TextColored(kRed, "%s %d", symbols::kFailed, failed);
+    }
+    if (not_sent > 0) {
+        ImGui::SameLine();
+        ImGui::TextColored(kOverColour, "%s %d not sent", symbols::kWarning, not_sent);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Their prompts leave less than the answer room in the model's context: they were\n"
+                              "stored as not sent (over_context), neither right nor wrong.");
     }
     if (truncated > 0) {
         ImGui::SameLine();
@@ -137,7 +183,7 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
             const int index = shown[static_cast<size_t>(row)];
             const ArcTask& task = arc.Source().set.tasks[static_cast<size_t>(index)];
             ImGui::PushID(index);
-            DrawMark(arc.ResultFor(task.id));
+            DrawMark(arc.RunResultFor(task.id));
             ImGui::SameLine();
             const bool selected = index == arc.SelectedTaskIndex();
             if (ImGui::Selectable(task.id.c_str(), selected)) {

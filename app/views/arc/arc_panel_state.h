@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/models/llm/openai_model.h"
+#include "app/store/experiment_store.h"
 #include "tasks/prompt/merge_check.h"
 #include "tasks/prompt/tokenizer.h"
 #include "widgets/context_list.h"
@@ -72,6 +73,7 @@ struct ArcPanelState {
     int shuffles = 0;                    // seeds the list's Shuffle: 1, 2, ...
     std::string example_tokens_key;      // task, format and alphabet of example_tokens
     std::vector<int> example_tokens;     // per train pair: its estimated tokens
+    std::vector<RunListing> runs;        // the navigator's run menu, listed when it opens
 };
 
 }  // namespace gpm

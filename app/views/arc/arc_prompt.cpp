@@ -31,6 +31,7 @@ namespace gpm {
 namespace {
 
 using ui::kGreen;
+using ui::kAmber;
 using ui::kRed;
 
 int CountLines(const std::string& text) {
@@ -283,21 +284,26 @@ void DrawArcPromptPane(ArcView& arc, ViewHost& host) {
     ImGui::BeginChild("##completion", ImVec2(0, height), false);
     ImGui::TextDisabled("COMPLETION");
     const ArcTask* task = arc.SelectedTask();
-    const ArcTaskResult* result = task ? arc.ResultFor(task->id) : nullptr;
-    const ArcTestResult* tr = nullptr;
-    if (result)
-        for (const auto& r : result->tests)
-            if (r.test_index == arc.State().test_index) tr = &r;
+    const ArcShown* shown = task ? arc.Shown(task->id) : nullptr;
+    const ArcTestResult* tr = shown ? shown->Test(arc.State().test_index) : nullptr;
     if (!tr) {
         ImGui::TextDisabled("Not predicted yet (F5).");
         ImGui::EndChild();
         return;
     }
+    // Named by what produced it, not by the model chosen now.
+    const std::string& model = shown->origin.model;
     ImGui::SameLine();
-    ImGui::TextDisabled("%s, %s%s%s", host.PanelModel().name.c_str(),
-                        ui::LatencyText(host.PanelModel().name, tr->completion.latency_ms).c_str(),
+    ImGui::TextDisabled("%s%s, %s%s%s", model.c_str(), shown->run.empty() ? "" : (", run " + shown->run).c_str(),
+                        ui::LatencyText(model, tr->completion.latency_ms).c_str(),
                         tr->completion.finish_reason.empty() ? "" : (", " + tr->completion.finish_reason).c_str(),
                         tr->completion.cached ? ", from the cache" : "");
+    if (const std::string stale = arc.StaleReason(host); !stale.empty())
+        ImGui::TextColored(kAmber, "%s %s: F5 to predict again", symbols::kWarning, stale.c_str());
+    if (tr->completion.finish_reason == kFinishGuess)
+        ImGui::TextColored(kAmber, "no rule fits the examples: a guess of the size, not an induced answer");
+    else if (tr->completion.finish_reason == kFinishFallback && shown->origin.model != "builtin:ngram")
+        ImGui::TextColored(kAmber, "no rule fits the examples: builtin:ngram's answer");
     if (tr->completion.server_truncated)
         ImGui::TextColored(kRed, "%s truncated by the server: it read %d prompt tokens, fewer than the prompt has; "
                            "the answer is to another question", symbols::kWarning, tr->completion.prompt_tokens);

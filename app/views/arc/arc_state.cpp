@@ -54,6 +54,7 @@ nlohmann::json ArcStateToJson(const ArcViewState& s) {
                                 {"show_confidence", s.show_confidence},
                                 {"filter", s.filter},     {"predict", s.predict}};
     j["tokens"] = {{"show", s.tokens.show}, {"encoding", s.tokens.encoding}};
+    if (!s.run.empty()) j["run"] = s.run;
     return j;
 }
 
@@ -75,6 +76,7 @@ ArcViewState ArcStateFromJson(JsonFields& f) {
     s.show_confidence = f.Boolean("show_confidence", s.show_confidence);
     s.filter = f.String("filter", "");
     s.predict = f.Boolean("predict", false);
+    s.run = f.String("run", "");
     JsonFields tokens = f.Object("tokens");
     s.tokens.show = tokens.Boolean("show", s.tokens.show);
     s.tokens.encoding = tokens.String("encoding", s.tokens.encoding);

@@ -37,6 +37,9 @@ struct ArcViewState {
     bool show_confidence = true;  // veil unsure cells when the answer has logprobs
     std::string filter;       // navigator filter text
     bool predict = false;     // run the model when the scene opens (scenes, snapshots)
+    // The stored run whose results the navigator marks and counts ("" = none); read
+    // from the experiment store when the view first runs with a host.
+    std::string run;
     TokenViewSettings tokens;  // the prompt pane's token view
 };
 

@@ -11,6 +11,7 @@
 #include "app/store/atomic_file.h"
 #include "app/jobs/stored_sweep_job.h"
 #include "app/models/llm/openai_protocol.h"
+#include "app/models/context_budget.h"
 #include "app/models/truncation_check.h"
 #include "app/sources/tokenizer_source.h"
 #include "app/ui/keys.h"
@@ -44,6 +45,9 @@ void ArcView::LoadState(JsonFields& fields) {
     m_panels.alphabet_edit.clear();
     m_panels.alphabet_error.clear();
     m_panels.scroll_to_selected = true;
+    // A scene that names no run keeps the run shown; one that names another has it
+    // read on the next Tick.
+    if (m_state.run.empty()) m_state.run = m_run.run.id;
     InvalidatePrompt();
 }
 
@@ -122,7 +126,7 @@ std::vector<int> ArcView::FilteredTasks() const {
         bool keep = needle.empty() || t.id.find(needle) != std::string::npos ||
                     (!t.split.empty() && t.split.rfind(needle, 0) == 0);
         if (!keep && (needle == "solved" || needle == "failed" || needle == "unsolved")) {
-            const ArcTaskResult* r = ResultFor(t.id);
+            const ArcTaskResult* r = RunResultFor(t.id);
             keep = needle == "solved" ? (r && r->Solved()) : (r && r->Scored() && !r->Solved());
         }
         // "over" / "fits": by the context budget, when it is shown and counted.
@@ -258,17 +262,15 @@ CompletionRequest SamplingParams(const ModelSettings& m, const ArcPromptSettings
 void ArcView::PredictSelected(ViewHost& host) {
     const ArcTask* task = SelectedTask();
     if (!task) return;
+    if (AllExamplesLeftOut()) return host.SetError("cannot predict: every example is left out of the prompt");
+    if (m_job.Running()) return host.SetError("a job is running: wait for it or cancel it (Esc)");
+    std::string unchecked;
+    if (const std::string refused = BudgetRefusal(host, CurrentPrompt(), &unchecked); !refused.empty())
+        return host.SetError(refused);
     std::string error;
     std::shared_ptr<Model> model = host.CreateModel(&error);
-    if (!model) {
-        host.SetError(error);
-        return;
-    }
+    if (!model) return host.SetError(error);
     const ArcPromptSettings settings = CurrentSettings();
-    if (AllExamplesLeftOut()) {
-        host.SetError("cannot predict: every example is left out of the prompt");
-        return;
-    }
     Model* raw = model.get();
     const ArcTask task_copy = *task;
     const CompletionRequest params = SamplingParams(host.PanelModel(), settings);
@@ -281,13 +283,98 @@ void ArcView::PredictSelected(ViewHost& host) {
                     });
     if (!refused.empty()) return host.SetError(refused);
     m_predicting = model->Name();
+    m_predicting_origin = OriginOf(host.CurrentModelSpec());
     m_predicted_task = task->id;
+    if (!unchecked.empty()) host.SetStatus("prompt length not checked against the context: " + unchecked);
     PollJob(host);
 }
 
+std::string ArcView::BudgetRefusal(ViewHost& host, const std::string& prompt, std::string* unchecked) {
+    const ModelSpec spec = host.CurrentModelSpec();
+    if (IsBuiltinModel(spec) || prompt.empty()) return "";  // baselines have no context to overflow
+    const std::string& encoding = m_state.tokens.encoding;
+    if (m_counter_encoding != encoding) {
+        m_counter_encoding = encoding;
+        m_counter_error.clear();
+        m_counter = LoadEncoding(encoding, &m_counter_error);
+    }
+    if (!m_counter) {
+        if (unchecked) *unchecked = m_counter_error;
+        return "";
+    }
+    const ModelSettings& m = host.PanelModel();
+    const size_t tokens = m_counter->Count(prompt);
+    if (tokens + static_cast<size_t>(m.reserve) <= static_cast<size_t>(m.context)) return "";
+    return "not sent: the prompt has " + std::to_string(tokens) + " tokens (" + encoding + ") and the answer needs " +
+           std::to_string(m.reserve) + ", more than the model's context of " + std::to_string(m.context) +
+           ". Leave examples out, use a denser format, or set the context and answer room in the model panel";
+}
+
+// ---- results on screen ---------------------------------------------------------------------
+
+const ArcShown* ArcView::Shown(const std::string& task_id) const {
+    const auto p = m_predictions.find(task_id);
+    const auto r = m_run.tasks.find(task_id);
+    const ArcShown* prediction = p == m_predictions.end() ? nullptr : &p->second;
+    const ArcShown* stored = r == m_run.tasks.end() ? nullptr : &r->second;
+    if (!prediction || !stored) return prediction ? prediction : stored;
+    return prediction->sequence > stored->sequence ? prediction : stored;
+}
+
 const ArcTaskResult* ArcView::ResultFor(const std::string& task_id) const {
-    auto it = m_results.find(task_id);
-    return it == m_results.end() ? nullptr : &it->second;
+    const ArcShown* shown = Shown(task_id);
+    return shown ? &shown->result : nullptr;
+}
+
+const ArcTaskResult* ArcView::RunResultFor(const std::string& task_id) const {
+    const auto it = m_run.tasks.find(task_id);
+    return it == m_run.tasks.end() ? nullptr : &it->second.result;
+}
+
+std::string ArcView::StaleReason(ViewHost& host) {
+    const ArcTask* task = SelectedTask();
+    const ArcShown* shown = task ? Shown(task->id) : nullptr;
+    if (!shown || !shown->Test(m_state.test_index)) return "";
+    return gpm::StaleReason(*shown, m_state.test_index, CurrentPrompt(), OriginOf(host.CurrentModelSpec()));
+}
+
+std::vector<RunListing> ArcView::RunsHere(ViewHost& host) {
+    std::vector<RunListing> here;
+    ExperimentStore* store = host.Store();
+    if (!store || m_source->path.empty()) return here;
+    const std::string key = SourcePathKey(m_source->path);
+    try {
+        for (RunListing& listing : store->ListRuns())
+            if (listing.run.family == "arc" && listing.run.source == key) here.push_back(std::move(listing));
+    } catch (const std::exception& e) {
+        host.SetError(e.what());
+    }
+    return here;
+}
+
+std::string ArcView::ShowRun(ViewHost& host, const std::string& id_or_last) {
+    if (m_job.Running()) return "a job is running: wait for it or cancel it (Esc)";
+    if (id_or_last.empty()) {
+        m_run = ArcShownRun{};
+        m_state.run.clear();
+        m_run_loaded.clear();
+        return "";
+    }
+    ExperimentStore* store = host.Store();
+    if (!store) return "no experiment store";
+    try {
+        std::optional<RunRecord> run = store->FindRun(id_or_last, "arc");
+        if (!run) return "no ARC run \"" + id_or_last + "\" in " + store->Path();
+        if (m_source->path.empty() || run->source != SourcePathKey(m_source->path))
+            return "run " + run->id + " is over " + run->source + ", not over " + m_source->label +
+                   ": open that folder (gpm --arc-dir) to see it";
+        m_run = LoadShownRun(*store, *run, ++m_sequence);
+        m_state.run = run->id;
+        m_run_loaded = run->id;
+        return "";
+    } catch (const std::exception& e) {
+        return std::string(e.what());
+    }
 }
 
 // ---- evaluate-all job --------------------------------------------------------------------
@@ -346,17 +433,28 @@ void ArcView::StartSweep(ViewHost& host, std::shared_ptr<ArcSweep> sweep) {
     if (!chain) return host.SetError(error);
     m_sweep_chain = chain;
     m_run_id = sweep->run.id;
+    // The navigator shows this run alone from now on: what a resume already has, then
+    // each item as it finishes.
+    m_run = ArcShownRun{};
+    m_run.run = sweep->run;
+    m_state.run = m_run_loaded = sweep->run.id;
+    const ModelSettings& panel = host.PanelModel();
+    const int context = panel.context, reserve = panel.reserve;
     const int concurrency = DefaultConcurrency(sweep->spec.model);
     // The prompts' own token counts notice the server truncating them (loaded on the job).
     const std::string encoding = IsBuiltinModel(sweep->spec.model) ? "" : m_state.tokens.encoding;
     const std::string name = (sweep->run.status == kRunRunning && sweep->Total() > 0 ? "Run " : "Resuming run ") +
                              sweep->run.id;
     m_job.Start({.name = name, .total = sweep->Total(), .model = ChainModel(chain)},
-                [sweep, chain, store, concurrency, encoding](Job<ArcTaskResult>::Context& job) {
+                [sweep, chain, store, concurrency, encoding, context, reserve](Job<ArcTaskResult>::Context& job) {
                     std::string missing;
                     std::shared_ptr<const Tokenizer> counter = encoding.empty() ? nullptr : LoadEncoding(encoding, &missing);
+                    // As `gpm eval arc --context`: a prompt over the budget is stored as
+                    // not sent (over_context), never sent anyway.
+                    std::optional<ContextBudgetModel> budget;
+                    if (counter) budget.emplace(chain->Get(), counter, context, reserve);
                     std::optional<TruncationCheckModel> checked;
-                    if (counter) checked.emplace(chain->Get(), counter);
+                    if (counter) checked.emplace(*budget, counter);
                     Model& model = checked ? static_cast<Model&>(*checked) : chain->Get();
                     RunStoredSweep<ArcTaskResult>(
                         job, concurrency,
@@ -379,17 +477,17 @@ void ArcView::StartSweep(ViewHost& host, std::shared_ptr<ArcSweep> sweep) {
 void ArcView::PollJob(ViewHost& host) {
     Job<ArcTaskResult>::Update update = m_job.Poll();
     for (ArcTaskResult& r : update.results) {
-        // A sweep reports test inputs one at a time: merge them by index.
-        ArcTaskResult& held = m_results[r.task_id];
-        if (held.task_id != r.task_id) held = ArcTaskResult{r.task_id, r.split, {}};
-        for (ArcTestResult& t : r.tests) {
-            auto it = std::find_if(held.tests.begin(), held.tests.end(),
-                                   [&](const ArcTestResult& h) { return h.test_index == t.test_index; });
-            if (it != held.tests.end()) *it = std::move(t);
-            else held.tests.push_back(std::move(t));
+        // A sweep reports test inputs one at a time: merged by index.
+        ArcShown& held = m_predicting.empty() ? m_run.tasks[r.task_id] : m_predictions[r.task_id];
+        if (m_predicting.empty()) {
+            held.origin = {m_run.run.model, m_run.run.server};
+            held.run = m_run.run.id;
+        } else {
+            held = ArcShown{};  // a prediction replaces the last one whole
+            held.origin = m_predicting_origin;
         }
-        std::sort(held.tests.begin(), held.tests.end(),
-                  [](const ArcTestResult& a, const ArcTestResult& b) { return a.test_index < b.test_index; });
+        held.sequence = ++m_sequence;
+        MergeInto(held, std::move(r));
     }
     if (update.finished && !m_predicting.empty()) {
         if (!update.failure.empty()) {
@@ -403,14 +501,16 @@ void ArcView::PollJob(ViewHost& host) {
     }
     if (update.finished && m_sweep_chain) {
         int solved = 0, scored = 0;
-        for (const auto& [id, r] : m_results) {
-            scored += r.Scored();
-            solved += r.Solved();
+        for (const auto& [id, shown] : m_run.tasks) {
+            scored += shown.result.Scored();
+            solved += shown.result.Solved();
         }
         std::string status = std::to_string(solved) + " of " + std::to_string(scored) + " scored tasks solved";
         if (!m_run_id.empty()) {
-            status += "  (run " + m_run_id + (m_job.Done() < m_job.Total() ? ", cancelled: Run > Resume continues it" : "") +
-                      "; " + std::to_string(m_sweep_chain->Cache().Hits()) + " from the cache)";
+            status += "  (run " + m_run_id + ": " + std::to_string(m_run.Answered()) + " of " +
+                      std::to_string(m_job.Total()) + " test inputs" +
+                      (m_job.Done() < m_job.Total() ? ", cancelled: Run > Resume continues it" : "") + "; " +
+                      std::to_string(m_sweep_chain->Cache().Hits()) + " from the cache)";
         }
         host.SetStatus(status);
         if (!update.failure.empty()) host.SetError("the sweep stopped: " + update.failure);
@@ -420,6 +520,15 @@ void ArcView::PollJob(ViewHost& host) {
 
 void ArcView::Tick(ViewHost& host) {
     PollJob(host);
+    // A scene or the session names the run to show: read once from the store.
+    if (!m_state.run.empty() && m_state.run != m_run_loaded && !m_job.Running()) {
+        const std::string wanted = m_state.run;
+        m_run_loaded = wanted;  // tried once, whatever the answer
+        if (const std::string error = ShowRun(host, wanted); !error.empty()) {
+            m_state.run.clear();
+            host.SetError("the ARC run of the session is not shown: " + error);
+        }
+    }
     UpdateBudget(host.PanelModel());
 }
 
@@ -485,6 +594,7 @@ std::string ArcView::TextToDraw() const {
     if (const ArcTask* task = SelectedTask())
         if (const ArcTaskResult* r = ResultFor(task->id))
             for (const auto& t : r->tests) text += t.completion.text.substr(0, 4096);
+    text += m_run.run.model;
     return text;
 }
 

@@ -21,6 +21,7 @@
 #include "app/views/arc/task_budget.h"
 #include "app/view.h"
 #include "app/views/arc/arc_panel_state.h"
+#include "app/views/arc/arc_results.h"
 #include "app/views/arc/arc_state.h"
 #include "tasks/prompt/alphabet.h"
 #include "tasks/transform/arc_eval.h"
@@ -89,9 +90,30 @@ public:
     bool AllExamplesLeftOut() const;
 
     // ---- prediction
-    // Runs the host's model on every test input of the selected task.
+    // Runs the host's model on every test input of the selected task. Refuses, as
+    // `gpm eval arc --context` does, a server prompt that leaves less than the
+    // answer's room in the model's context (counted with the token view's encoding).
     void PredictSelected(ViewHost& host);
+    // Why the prompt is not sent to the panel's model ("" = it fits, or it is a
+    // baseline, or there is no encoding to count with: then *unchecked says why).
+    std::string BudgetRefusal(ViewHost& host, const std::string& prompt, std::string* unchecked);
+
+    // ---- results on screen, each with its origin (arc_results.h)
+    // What the canvas and the prompt pane show for a task: the newer of its last
+    // prediction (F5) and its result in the shown run; nullptr when neither.
+    const ArcShown* Shown(const std::string& task_id) const;
     const ArcTaskResult* ResultFor(const std::string& task_id) const;
+    // Why the shown result of the selected test input does not answer what is on
+    // screen now ("" = it does): the prompt or the model changed since.
+    std::string StaleReason(ViewHost& host);
+    // The shown run: the navigator's marks and counts come from it alone.
+    const ArcShownRun& ShownRun() const { return m_run; }
+    const ArcTaskResult* RunResultFor(const std::string& task_id) const;
+    // Shows a stored ARC run over these tasks (by id or "last"); returns why not and
+    // keeps the run shown before. "" clears the marks.
+    std::string ShowRun(ViewHost& host, const std::string& id_or_last);
+    // The stored ARC runs over these tasks, newest first (the navigator's run menu).
+    std::vector<RunListing> RunsHere(ViewHost& host);
 
     // ---- evaluate all (a stored sweep on the job's worker)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
@@ -136,7 +158,13 @@ private:
     std::shared_ptr<const ArcSource> m_source;
     ArcViewState m_state;
     int m_selected = 0;
-    std::map<std::string, ArcTaskResult> m_results;
+    std::map<std::string, ArcShown> m_predictions;  // by task id: the last Predict (F5)
+    ArcShownRun m_run;                              // the run the navigator marks
+    std::uint64_t m_sequence = 0;                   // orders predictions and run results
+    std::string m_run_loaded;                       // m_state.run last read from the store
+    ModelOrigin m_predicting_origin;
+    std::shared_ptr<const Tokenizer> m_counter;     // counts prompts for BudgetRefusal
+    std::string m_counter_encoding, m_counter_error;
     std::string m_prompt_key, m_prompt, m_prompt_error;
     Job<ArcTaskResult> m_job;
     std::string m_predicting, m_predicted_task;  // the model and task of a Predict in progress

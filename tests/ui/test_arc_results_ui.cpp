@@ -1,0 +1,150 @@
+// What the ARC view shows is what produced it: results carry their model, prompt and
+// run, are marked stale when either changed, the navigator counts one run, the model
+// panel never picks a model for the user, and the window refuses a prompt over the
+// model's context as `gpm eval arc --context` does.
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "app/sources/tokenizer_source.h"
+#include "app/ui/keys.h"
+#include "app/store/experiment_store.h"
+#include "app/views/arc/arc_state.h"
+#include "tests/skip.h"
+#include "tests/ui/ui_driver.h"
+
+using gpm::testing::FreshStore;
+using gpm::testing::UiDriver;
+
+namespace {
+void WaitForJob(UiDriver& ui) {
+    for (int i = 0; i < 2000 && ui.Arc().JobRunning(); ++i) ui.Frame();
+    ui.Frame();
+    REQUIRE_FALSE(ui.Arc().JobRunning());
+}
+}  // namespace
+
+TEST_CASE("a prediction is marked stale when the prompt changes, and fresh again after F5") {
+    UiDriver ui;
+    ui.Click("arc/predict");
+    ui.Frame();
+    CHECK(ui.Arc().StaleReason(*ui.wb).empty());
+    CHECK_FALSE(ui.Shows("arc/stale"));
+    CHECK(ui.Shows("arc/origin"));
+
+    gpm::ArcViewState& s = ui.Arc().State();
+    s.format = "dense";  // the prediction answered the listing prompt
+    ui.Frame();
+    CHECK(ui.Arc().StaleReason(*ui.wb) == "answers an earlier prompt");
+    CHECK(ui.Shows("arc/stale"));
+
+    ui.Key(gpm::keys::kF5);
+    ui.Frame();
+    CHECK(ui.Arc().StaleReason(*ui.wb).empty());
+    CHECK_FALSE(ui.Shows("arc/stale"));
+}
+
+TEST_CASE("after switching the model, the prediction still names the model that made it, marked stale") {
+    UiDriver ui;
+    ui.Click("arc/predict");
+    ui.wb->State().model.name = "builtin:ngram";
+    ui.Frame();
+    const gpm::ArcShown* shown = ui.Arc().Shown("corners");
+    REQUIRE(shown != nullptr);
+    CHECK(shown->origin.model == "builtin:identity");
+    CHECK(ui.Arc().StaleReason(*ui.wb) == "from builtin:identity, not builtin:ngram");
+}
+
+TEST_CASE("switching the model panel between baseline and server goes back to the model chosen before") {
+    UiDriver ui({}, {1280, 1600});  // tall enough for the inspector's model panel
+    gpm::ModelSettings& m = ui.wb->State().model;
+    m.name = "builtin:ngram";
+    ui.Frame();
+    ui.Click("model/kind/server");
+    CHECK(m.name == "openai:");
+    m.name = "openai:llama";  // what the user typed
+    ui.Click("model/kind/builtin");
+    CHECK(m.name == "builtin:ngram");
+    ui.Click("model/kind/server");
+    CHECK(m.name == "openai:llama");
+}
+
+TEST_CASE("a panel that starts on a server and switches to baselines chooses none: Predict asks for one") {
+    gpm::AppState state;
+    state.model.name = "openai:llama";
+    state.model.base_url = "http://127.0.0.1:1/v1";
+    UiDriver ui(state, {1280, 1600});
+    ui.Click("model/kind/builtin");
+    CHECK(ui.wb->State().model.name == gpm::kUnchosenBaseline);
+    ui.Click("arc/predict");
+    CHECK(ui.wb->Error().find("no built-in baseline chosen") != std::string::npos);
+    CHECK(ui.wb->Log().Size() == 0);
+    CHECK(ui.Arc().Shown("corners") == nullptr);
+}
+
+TEST_CASE("the navigator marks and counts one run; a prediction does not mix into it") {
+    FreshStore("ui-arc-one-run");
+    UiDriver ui;
+    ui.Type("nav/filter", "mirror");
+    ui.Click("nav/evaluate");
+    WaitForJob(ui);
+    const std::string run = ui.Arc().ShownRun().run.id;
+    REQUIRE_FALSE(run.empty());
+    CHECK(ui.Arc().State().run == run);
+    CHECK(ui.Arc().ShownRun().Answered() == 2);
+
+    ui.Arc().State().filter.clear();
+    ui.Arc().SelectTask(0);  // corners
+    ui.Frame();
+    ui.Click("arc/predict");
+    CHECK(ui.Arc().ResultFor("corners") != nullptr);      // the canvas shows the prediction
+    CHECK(ui.Arc().RunResultFor("corners") == nullptr);   // the navigator does not count it
+    CHECK(ui.Arc().RunResultFor("mirror") != nullptr);
+    CHECK(ui.Arc().ShownRun().Answered() == 2);
+}
+
+TEST_CASE("the run shown comes back from the store at start, and a run of other tasks is refused") {
+    FreshStore("ui-arc-restore");
+    std::string run;
+    gpm::AppState saved;
+    {
+        UiDriver ui;
+        ui.Click("nav/evaluate");
+        WaitForJob(ui);
+        run = ui.Arc().ShownRun().run.id;
+        saved = ui.wb->StateForSession();
+    }
+    REQUIRE(gpm::ArcStateOf(saved).run == run);
+    UiDriver again(saved);
+    again.Frame();
+    CHECK(again.Arc().ShownRun().run.id == run);
+    CHECK(again.Arc().ShownRun().Answered() == 8);
+    CHECK(again.Arc().RunResultFor("mirror_symmetric")->Solved());
+    // The restored result names its run and model.
+    const gpm::ArcShown* shown = again.Arc().Shown("corners");
+    REQUIRE(shown != nullptr);
+    CHECK(shown->run == run);
+    CHECK(shown->origin.model == "builtin:identity");
+    CHECK(again.Arc().StaleReason(*again.wb).empty());  // the same prompt and model
+
+    // A run id the store does not have: said, and the marks stay as they were.
+    const std::string error = again.Arc().ShowRun(*again.wb, "20000101-000000-dead");
+    CHECK(error.find("no ARC run") != std::string::npos);
+    CHECK(again.Arc().ShownRun().run.id == run);
+}
+
+TEST_CASE("the window refuses a server prompt over the model's context, as the CLI's --context does") {
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
+    gpm::AppState state;
+    state.model.name = "openai:test-model";
+    state.model.preset = "custom";
+    state.model.base_url = "http://127.0.0.1:1/v1";  // never reached
+    state.model.context = 120;
+    state.model.reserve = 50;
+    UiDriver ui(state);
+    ui.Click("arc/predict");
+    INFO(ui.wb->Error());
+    CHECK(ui.wb->Error().find("not sent: the prompt has") != std::string::npos);
+    CHECK(ui.wb->Log().Size() == 0);
+    CHECK_FALSE(ui.Arc().JobRunning());
+}
