@@ -148,3 +148,71 @@ TEST_CASE("the window refuses a server prompt over the model's context, as the C
     CHECK(ui.wb->Log().Size() == 0);
     CHECK_FALSE(ui.Arc().JobRunning());
 }
+
+// ---- answer yourself ------------------------------------------------------------------
+
+TEST_CASE("the answer editor: strokes are one undo step, fill takes the connected cells, resize keeps the overlap") {
+    gpm::GridEditor editor(gpm::GridFromRows({{0, 0, 1}, {0, 1, 1}, {0, 0, 0}}));
+    editor.BeginStroke();
+    editor.Paint(0, 0, 5);
+    editor.Paint(0, 1, 5);
+    editor.EndStroke();
+    CHECK(editor.Current() == gpm::GridFromRows({{5, 5, 1}, {0, 1, 1}, {0, 0, 0}}));
+    editor.Undo();  // the whole stroke
+    CHECK(editor.Current() == gpm::GridFromRows({{0, 0, 1}, {0, 1, 1}, {0, 0, 0}}));
+    editor.Redo();
+    CHECK(editor.Current().At(0, 1) == 5);
+    editor.Undo();
+    editor.Fill(2, 2, 4);  // the 0s joined to (2, 2), not the one at (0, 1) behind the 1s
+    CHECK(editor.Current() == gpm::GridFromRows({{4, 4, 1}, {4, 1, 1}, {4, 4, 4}}));
+    CHECK_FALSE(editor.CanRedo());  // a new change forgets what was undone
+    editor.Resize(2, 4);
+    CHECK(editor.Current() == gpm::GridFromRows({{4, 4, 1, 0}, {4, 1, 1, 0}}));
+    editor.Resize(0, 99);  // clamped to ARC's 1..30
+    CHECK(editor.Current().rows == 1);
+    CHECK(editor.Current().cols == 30);
+}
+
+TEST_CASE("answer yourself: paint, undo, submit; scored like a model and stored as a run of \"human\"") {
+    const std::string store_path = FreshStore("ui-arc-human");
+    UiDriver ui;
+    ui.Click("nav/task/mirror_symmetric");
+    ui.Click("arc/answer");
+    REQUIRE(ui.Arc().Answering());
+    const gpm::ArcTask& task = *ui.Arc().SelectedTask();
+    gpm::GridEditor* editor = ui.Arc().AnswerEditor();
+    REQUIRE(editor != nullptr);
+    CHECK(editor->Current() == task.test[0].input);  // it starts as a copy of the input
+
+    ui.Key('2');  // red
+    ui.Click("arc/answer/grid");
+    const gpm::Grid painted = editor->Current();
+    CHECK(painted != task.test[0].input);
+    CHECK(painted.At(painted.rows / 2, painted.cols / 2) == 2);
+    ui.Key('Z', /*ctrl=*/true);
+    CHECK(editor->Current() == task.test[0].input);
+    ui.IO().KeyShift = true;
+    ui.Key('Z', /*ctrl=*/true);
+    ui.IO().KeyShift = false;
+    CHECK(editor->Current() == painted);
+    ui.Key('Z', /*ctrl=*/true);
+
+    ui.Click("arc/answer/submit");  // the input itself: this task's answer
+    INFO(ui.wb->Error());
+    CHECK(ui.wb->Status().find("solved by you") != std::string::npos);
+    CHECK_FALSE(ui.Arc().Answering());
+    const gpm::ArcShown* shown = ui.Arc().Shown("mirror_symmetric");
+    REQUIRE(shown != nullptr);
+    CHECK(shown->origin.model == "human");
+    CHECK(shown->result.Solved());
+    CHECK(ui.Arc().StaleReason(*ui.wb).empty());  // a person's answer is not the model panel's
+
+    gpm::ExperimentStore store(store_path);
+    const auto run = store.FindRun(shown->run, "arc");
+    REQUIRE(run.has_value());
+    CHECK(run->model == "human");
+    const auto results = store.Results(run->id);
+    REQUIRE(results.size() == 1);
+    CHECK(results[0].correct == true);
+    CHECK(results[0].task_id == "mirror_symmetric");
+}

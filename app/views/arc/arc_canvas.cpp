@@ -15,6 +15,7 @@
 #include "app/ui/text.h"
 #include "app/ui/symbols.h"
 #include "tasks/transform/arc_confidence.h"
+#include "widgets/arc_palette.h"
 #include "widgets/grid_view.h"
 #include "widgets/item_registry.h"
 
@@ -76,6 +77,85 @@ void PairCard(const char* id, int number, const Grid& input, const Grid& output,
     ImGui::EndGroup();
 }
 
+// "Answer yourself": palette (digits), brush or bucket (F), size, copy the input,
+// clear, undo and redo (Ctrl+Z, Ctrl+Shift+Z), submit (Enter).
+void AnswerToolbar(ArcView& arc, ViewHost& host, GridEditor& editor, const Grid& input) {
+    HumanAnswerState& h = arc.Panels().human;
+    const float side = ImGui::GetFrameHeight();
+    for (int c = 0; c < 10; ++c) {
+        ImGui::PushID(c);
+        const ImVec2 p = ImGui::GetCursorScreenPos();
+        if (ImGui::InvisibleButton("##colour", ImVec2(side, side))) h.colour = static_cast<std::uint8_t>(c);
+        widgets::RecordItem("arc/answer/colour/" + std::to_string(c));
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%d: %s", c, widgets::ArcColourName(c));
+        ImDrawList* draw = ImGui::GetWindowDrawList();
+        draw->AddRectFilled(p, ImVec2(p.x + side, p.y + side), widgets::ArcColour(c));
+        if (h.colour == c) {
+            draw->AddRect(ImVec2(p.x - 2, p.y - 2), ImVec2(p.x + side + 2, p.y + side + 2), IM_COL32_WHITE, 0, 0, 2.0f);
+        } else {
+            draw->AddRect(p, ImVec2(p.x + side, p.y + side), ImGui::GetColorU32(ImGuiCol_Border));
+        }
+        ImGui::PopID();
+        ImGui::SameLine(0, 4);
+    }
+    ImGui::SameLine(0, 12);
+    ImGui::Checkbox("Fill (F)", &h.fill);
+    widgets::RecordItem("arc/answer/fill");
+    ImGui::SameLine();
+    int rows = editor.Current().rows, cols = editor.Current().cols;
+    ImGui::SetNextItemWidth(ImGui::CalcTextSize("000").x + side * 2);
+    if (ImGui::InputInt("##rows", &rows)) editor.Resize(rows, cols);
+    widgets::RecordItem("arc/answer/rows");
+    ImGui::SameLine(0, 2);
+    ImGui::TextUnformatted("x");
+    ImGui::SameLine(0, 2);
+    ImGui::SetNextItemWidth(ImGui::CalcTextSize("000").x + side * 2);
+    if (ImGui::InputInt("##cols", &cols)) editor.Resize(rows, cols);
+    widgets::RecordItem("arc/answer/cols");
+    if (ImGui::Button("Copy input")) editor.Set(input);
+    widgets::RecordItem("arc/answer/copy_input");
+    ImGui::SameLine();
+    if (ImGui::Button("Clear")) editor.Set(Grid(editor.Current().rows, editor.Current().cols));
+    widgets::RecordItem("arc/answer/clear");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!editor.CanUndo());
+    if (ImGui::Button("Undo")) editor.Undo();
+    widgets::RecordItem("arc/answer/undo");
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!editor.CanRedo());
+    if (ImGui::Button("Redo")) editor.Redo();
+    widgets::RecordItem("arc/answer/redo");
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button("Submit (Enter)"))
+        if (const std::string error = arc.SubmitHumanAnswer(host); !error.empty()) host.SetError(error);
+    widgets::RecordItem("arc/answer/submit");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Scores your answers like a model's and stores them as a run of the model \"human\"\n"
+                          "(gpm runs list shows it next to the models' runs)");
+    ImGui::SameLine();
+    if (ImGui::Button("Stop")) arc.SetAnswering(false);
+    widgets::RecordItem("arc/answer/stop");
+}
+
+// The answer being painted: a press paints (one undo step a stroke) or fills.
+void AnswerGrid(ArcView& arc, GridEditor& editor, ImVec2 box, const widgets::GridViewOptions& base) {
+    HumanAnswerState& h = arc.Panels().human;
+    widgets::GridCaption("Your answer", editor.Current());
+    const widgets::GridHover hover = widgets::DrawGrid("answer", editor.Current(), box, base);
+    widgets::RecordItem("arc/answer/grid");
+    if (hover.hovered && hover.row >= 0 && hover.col >= 0) {
+        if (h.fill) {
+            if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) editor.Fill(hover.row, hover.col, h.colour);
+        } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) editor.BeginStroke();
+            editor.Paint(hover.row, hover.col, h.colour);
+        }
+    }
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) editor.EndStroke();
+}
+
 void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width, const widgets::GridViewOptions& base) {
     ArcViewState& s = arc.State();
     const int t = s.test_index;
@@ -107,6 +187,11 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     if (ImGui::Button("Predict (F5)")) arc.PredictSelected(host);
     widgets::RecordItem("arc/predict");
     ImGui::SameLine();
+    if (!arc.Answering() && ImGui::Button("Answer yourself")) arc.SetAnswering(true);
+    widgets::RecordItem("arc/answer");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Paint the answer yourself, scored and stored like a model's (as the model \"human\")");
+    ImGui::SameLine();
     if (test.output) {
         if (ImGui::Checkbox("Show answer (T)", &s.show_truth)) {}
         widgets::RecordItem("arc/show_truth");
@@ -122,6 +207,8 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
                               "exp(sum of the logprobs of the tokens that wrote the cell)");
     }
 
+    GridEditor* editor = arc.AnswerEditor();
+    if (editor) AnswerToolbar(arc, host, *editor, test.input);
     const float arrow_w = ImGui::CalcTextSize(symbols::kArrow).x + ImGui::GetStyle().ItemSpacing.x * 2;
     // Room under the grids for the verdict, and for where the answer came from.
     const int lines_below = 2 + (tr ? 1 : 0) + (stale.empty() ? 0 : 1);
@@ -142,7 +229,9 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     Arrow(ImGui::GetTextLineHeightWithSpacing() + widgets::GridPixelSize(test.input, box, base).y);
     ImGui::SameLine();
     ImGui::BeginGroup();
-    if (tr && tr->prediction) {
+    if (editor) {
+        AnswerGrid(arc, *editor, box, base);
+    } else if (tr && tr->prediction) {
         widgets::GridCaption("Prediction", *tr->prediction);
         if (pred_options.confidence && !confidence->empty()) {
             double mean = 0;
@@ -171,6 +260,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
         ImGui::PopTextWrapPos();
     }
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + box.x);
+    if (editor) tr = nullptr;  // no verdict while painting
     if (tr) {
         ui::WrappedText(ImGui::GetStyle().Colors[ImGuiCol_TextDisabled],
                         shown->origin.model + (shown->run.empty() ? ", predicted (F5)" : ", run " + shown->run));

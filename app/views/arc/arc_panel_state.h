@@ -4,12 +4,14 @@
 // next).
 #include <cstdint>
 #include <future>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/models/llm/openai_model.h"
 #include "app/store/experiment_store.h"
+#include "app/views/arc/human_answer.h"
 #include "tasks/prompt/merge_check.h"
 #include "tasks/prompt/tokenizer.h"
 #include "widgets/context_list.h"
@@ -55,6 +57,16 @@ struct TokenView {
     bool server_agrees = false;
 };
 
+// "Answer yourself": the grids a person paints for the selected task, one per test
+// input, and the tools chosen.
+struct HumanAnswerState {
+    bool on = false;
+    std::string task;                 // the task the editors are for
+    std::map<int, GridEditor> grids;  // by test index
+    std::uint8_t colour = 1;
+    bool fill = false;                // the bucket instead of the brush
+};
+
 struct ArcPanelState {
     TokenView tokens;                    // the prompt pane's token view
     std::vector<std::string> encodings;  // installed encodings, looked up when the menu opens
@@ -74,6 +86,7 @@ struct ArcPanelState {
     std::string example_tokens_key;      // task, format and alphabet of example_tokens
     std::vector<int> example_tokens;     // per train pair: its estimated tokens
     std::vector<RunListing> runs;        // the navigator's run menu, listed when it opens
+    HumanAnswerState human;
 };
 
 }  // namespace gpm

@@ -5,6 +5,7 @@
 #include "app/models/model_chain.h"
 #include "app/store/stable_hash.h"
 #include "app/sweep/arc_sweep.h"
+#include "app/views/arc/human_answer.h"
 
 namespace gpm {
 
@@ -53,6 +54,8 @@ ArcShownRun LoadShownRun(ExperimentStore& store, const RunRecord& run, std::uint
 
 std::string StaleReason(const ArcShown& shown, int test_index, const std::string& current_prompt,
                         const ModelOrigin& current_model) {
+    // A person's answer depends on neither the prompt's text nor the model panel.
+    if (shown.origin.model == kHumanModel) return "";
     const auto hash = shown.prompt_hashes.find(test_index);
     if (hash != shown.prompt_hashes.end() && hash->second != PromptHash(current_prompt))
         return "answers an earlier prompt";

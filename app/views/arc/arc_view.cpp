@@ -17,6 +17,7 @@
 #include "app/ui/keys.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_panels.h"
+#include "app/models/model_chain.h"
 #include "tasks/core/error.h"
 #include "tasks/prompt/alphabet_file.h"
 #include "tasks/prompt/alphabet_presets.h"
@@ -105,6 +106,7 @@ void ArcView::SelectTask(int index) {
     m_state.test_index = 0;
     m_state.order.clear();  // a new task starts with its pairs in file order
     m_panels.scroll_to_selected = true;
+    m_panels.human = HumanAnswerState{.colour = m_panels.human.colour};
     InvalidatePrompt();
 }
 
@@ -377,6 +379,65 @@ std::string ArcView::ShowRun(ViewHost& host, const std::string& id_or_last) {
     }
 }
 
+// ---- answer yourself ------------------------------------------------------------------------
+
+void ArcView::SetAnswering(bool on) {
+    HumanAnswerState& h = m_panels.human;
+    h.on = on;
+    const ArcTask* task = SelectedTask();
+    if (!on || !task || h.task == task->id) return;
+    h.task = task->id;
+    h.grids.clear();
+    for (size_t t = 0; t < task->test.size(); ++t) h.grids.emplace(static_cast<int>(t), GridEditor(task->test[t].input));
+}
+
+GridEditor* ArcView::AnswerEditor() {
+    HumanAnswerState& h = m_panels.human;
+    const ArcTask* task = SelectedTask();
+    if (!h.on || !task || h.task != task->id) return nullptr;
+    const auto it = h.grids.find(m_state.test_index);
+    return it == h.grids.end() ? nullptr : &it->second;
+}
+
+std::string ArcView::SubmitHumanAnswer(ViewHost& host) {
+    const ArcTask* task = SelectedTask();
+    if (!task || !AnswerEditor()) return "nothing to submit: press Answer yourself first";
+    if (m_job.Running()) return "a job is running: wait for it or cancel it (Esc)";
+    ExperimentStore* store = host.Store();
+    if (!store) return "no experiment store to keep the answer in";
+    std::vector<std::pair<Grid, Grid>> answers;
+    for (const auto& [t, editor] : m_panels.human.grids)
+        answers.emplace_back(task->test[static_cast<size_t>(t)].input, editor.Current());
+    ArcSweepSpec spec;
+    spec.arc_dir = m_source->path;
+    spec.split = m_source->split;
+    spec.model.name = kHumanModel;
+    spec.model.base_url.clear();
+    const ArcPromptSettings settings = CurrentSettings();
+    spec.format = settings.format;
+    spec.alphabet = settings.alphabet;
+    spec.task_ids = {task->id};
+    try {
+        ArcSweep sweep = CreateArcSweep(*store, spec);
+        HumanModel human(std::move(answers));
+        const ArcSweepOutcome outcome = RunArcSweep(sweep, human, *store, SweepControl{});
+        if (outcome.tasks.empty()) return "the answer was not stored (run " + sweep.run.id + ")";
+        ArcShown& shown = m_predictions[task->id];
+        shown = ArcShown{};
+        shown.origin = {kHumanModel, sweep.run.server};
+        shown.run = sweep.run.id;
+        shown.sequence = ++m_sequence;
+        MergeInto(shown, outcome.tasks.front());
+        const ArcTaskResult& r = shown.result;
+        host.SetStatus(task->id + ": " + (r.Scored() ? (r.Solved() ? "solved" : "not solved") : "answered (no answer to score against)") +
+                       " by you; stored as run " + sweep.run.id + " (model human)");
+        m_panels.human.on = false;
+        return "";
+    } catch (const std::exception& e) {
+        return std::string(e.what());
+    }
+}
+
 // ---- evaluate-all job --------------------------------------------------------------------
 
 void ArcView::StartEvaluateFiltered(ViewHost& host) {
@@ -572,6 +633,15 @@ void ArcView::HandleShortcuts(ViewHost& host, bool typing) {
         SelectTask(shown[pos]);
     }
     if (pressed('T') && !ctrl) m_state.show_truth = !m_state.show_truth;
+    if (GridEditor* editor = AnswerEditor()) {
+        const bool shift = ImGui::GetIO().KeyShift;
+        for (int digit = 0; digit < 10; ++digit)
+            if (pressed('0' + digit) && !ctrl) m_panels.human.colour = static_cast<std::uint8_t>(digit);
+        if (pressed('F') && !ctrl) m_panels.human.fill = !m_panels.human.fill;
+        if (ctrl && pressed('Z')) shift ? editor->Redo() : editor->Undo();
+        if (pressed(keys::kEnter) && !ctrl)
+            if (const std::string error = SubmitHumanAnswer(host); !error.empty()) host.SetError(error);
+    }
 }
 
 void ArcView::DrawRunMenu(ViewHost& host) {
@@ -583,7 +653,10 @@ std::vector<Shortcut> ArcView::Shortcuts() const {
     return {{"Up / Down, K / J", "previous / next task"},
             {"F5, Ctrl+Enter", "predict the selected task"},
             {"T", "show or hide the expected answer"},
-            {"Ctrl+E", "evaluate every task shown"}};
+            {"Ctrl+E", "evaluate every task shown"},
+            {"0 ... 9, F", "answering yourself: pick a colour, brush or fill"},
+            {"Ctrl+Z, Ctrl+Shift+Z", "answering yourself: undo, redo"},
+            {"Enter", "answering yourself: submit, scored and stored as \"human\""}};
 }
 
 std::string ArcView::TextToDraw() const {

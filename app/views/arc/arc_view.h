@@ -115,6 +115,17 @@ public:
     // The stored ARC runs over these tasks, newest first (the navigator's run menu).
     std::vector<RunListing> RunsHere(ViewHost& host);
 
+    // ---- answer yourself (human_answer.h)
+    // Starts or stops painting the selected task's answers; each test input starts
+    // as a copy of its input.
+    void SetAnswering(bool on);
+    bool Answering() const { return m_panels.human.on; }
+    // The editor of the selected test input while answering, else nullptr.
+    GridEditor* AnswerEditor();
+    // Scores the painted answers and stores them as a run of the model "human", as a
+    // sweep would; returns why not ("" = stored and shown).
+    std::string SubmitHumanAnswer(ViewHost& host);
+
     // ---- evaluate all (a stored sweep on the job's worker)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
     // answer goes into the experiment store as it finishes, repeats at temperature 0

@@ -1,0 +1,60 @@
+#pragma once
+// A person's answer to an ARC test input, painted in the window ("answer yourself"),
+// scored and stored exactly as a model's: the editor below holds the grid being
+// painted with its undo history, and HumanModel hands the finished grids to the ARC
+// sweep as if a model had written them, so the run's records, scores and listings
+// are those of any other run, with the model name "human". No ImGui here.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tasks/core/grid.h"
+#include "tasks/model/model.h"
+
+namespace gpm {
+
+inline constexpr const char* kHumanModel = "human";
+inline constexpr int kMaxArcSide = 30;  // ARC grids are at most 30 x 30
+
+class GridEditor {
+public:
+    explicit GridEditor(Grid start = Grid(3, 3));
+    const Grid& Current() const { return m_grid; }
+
+    // A stroke (press, drag, release) is one undo step however many cells it paints.
+    void BeginStroke();
+    void Paint(int row, int col, std::uint8_t colour);
+    void EndStroke() { m_in_stroke = false; }
+    // Flood fill of the 4-connected cells of (row, col)'s colour.
+    void Fill(int row, int col, std::uint8_t colour);
+    // Keeps the overlapping cells; new ones are 0. Sides are clamped to 1..30.
+    void Resize(int rows, int cols);
+    void Set(const Grid& grid);  // copy the input, clear: one undo step
+
+    bool CanUndo() const { return !m_undo.empty(); }
+    bool CanRedo() const { return !m_redo.empty(); }
+    void Undo();
+    void Redo();
+
+private:
+    void Remember();  // the grid before a change, for Undo
+    Grid m_grid;
+    std::vector<Grid> m_undo, m_redo;
+    bool m_in_stroke = false;
+};
+
+// Answers each query with the grid painted for it (matched by the query grid); a
+// query nobody answered is an error, so it is never scored as a wrong answer.
+class HumanModel : public Model {
+public:
+    explicit HumanModel(std::vector<std::pair<Grid, Grid>> answers) : m_answers(std::move(answers)) {}
+    std::string Name() const override { return kHumanModel; }
+    bool IsBaseline() const override { return false; }
+    std::vector<Completion> Complete(const CompletionRequest& request) override;
+
+private:
+    std::vector<std::pair<Grid, Grid>> m_answers;  // (test input, answer)
+};
+
+}  // namespace gpm
