@@ -180,7 +180,15 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     if (tr && tr->prediction)
         if (const GridFormat* format = FindGridFormat(s.format))
             confidence = CellConfidence(tr->completion, *tr->prediction, *format, arc.CurrentAlphabet());
-    const float right = 250.0f + (confidence ? ImGui::CalcTextSize("Confidence").x + 40.0f : 0.0f);
+    // The width of the buttons and boxes that follow, as ImGui will lay them out.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const auto button = [&](const char* text) { return ImGui::CalcTextSize(text).x + 2 * style.FramePadding.x + style.ItemSpacing.x; };
+    const auto checkbox = [&](const char* text) {
+        return ImGui::GetFrameHeight() + style.ItemInnerSpacing.x + ImGui::CalcTextSize(text).x + style.ItemSpacing.x;
+    };
+    const float right = button("Predict (F5)") + (arc.Answering() ? 0.0f : button("Answer yourself")) +
+                        (test.output ? checkbox("Show answer (T)") : button("no answer in the file")) +
+                        (confidence ? checkbox("Confidence") : 0.0f) + 4.0f;
     // Right-aligned after the caption; on a line of their own when there is no room.
     const float caption_end = ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x + ImGui::GetScrollX() + 10.0f;
     if (width - right >= caption_end) ImGui::SameLine(width - right);
