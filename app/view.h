@@ -63,6 +63,8 @@ public:
     virtual void HandleShortcuts(ViewHost&, bool /*typing*/) {}
     // The view's own items in the Run menu, between Predict and Cancel.
     virtual void DrawRunMenu(ViewHost&) {}
+    // The Edit menu's items (undo, redo of the view's edits); none by default.
+    virtual void DrawEditMenu(ViewHost&) {}
     // The view's keys, listed first in the F1 dialog.
     virtual std::vector<Shortcut> Shortcuts() const { return {{"F5, Ctrl+Enter", "predict"}}; }
     // A job the status bar shows while it runs.

@@ -100,7 +100,7 @@ private:
     bool AnyBusy() const;
 
     std::string m_path_input;  // the path typed in the open/save popups
-    bool m_open_popup = false, m_save_popup = false, m_help_popup = false;
+    bool m_open_popup = false, m_save_popup = false, m_help_popup = false, m_about_popup = false;
 
     AppState m_state;
     ViewCatalog m_catalog;

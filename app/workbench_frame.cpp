@@ -6,7 +6,9 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/store/experiment_store.h"
 #include "app/ui/keys.h"
+#include "app/version.h"
 #include "app/panels/panels.h"
 #include "app/ui/symbols.h"
 #include "app/workbench.h"
@@ -50,6 +52,12 @@ void Workbench::DrawMenuBar() {
         if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit_requested = true;
         ImGui::EndMenu();
     }
+    if (ImGui::BeginMenu("Edit")) {
+        View* view = ActiveView();
+        if (view) view->DrawEditMenu(*this);
+        ImGui::MenuItem("(text fields: Ctrl+Z inside the field)", nullptr, false, false);
+        ImGui::EndMenu();
+    }
     if (ImGui::BeginMenu("Run")) {
         View* view = ActiveView();
         if (ImGui::MenuItem("Predict", "F5", false, view != nullptr)) view->Predict(*this);
@@ -59,6 +67,7 @@ void Workbench::DrawMenuBar() {
     }
     if (ImGui::BeginMenu("Help")) {
         if (ImGui::MenuItem("Keyboard shortcuts", "F1")) m_help_popup = true;
+        if (ImGui::MenuItem("About GPM Workbench")) m_about_popup = true;
         ImGui::EndMenu();
     }
     ImGui::EndMenuBar();
@@ -68,6 +77,29 @@ void Workbench::DrawPopups() {
     if (m_open_popup) { ImGui::OpenPopup("Open scene"); m_open_popup = false; }
     if (m_save_popup) { ImGui::OpenPopup("Save scene as"); m_save_popup = false; }
     if (m_help_popup) { ImGui::OpenPopup("Keyboard shortcuts"); m_help_popup = false; }
+    if (m_about_popup) { ImGui::OpenPopup("About GPM Workbench"); m_about_popup = false; }
+    if (ImGui::BeginPopupModal("About GPM Workbench", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("GPM Workbench %s", ProgramVersion());
+        ImGui::TextDisabled("Large language models as general pattern machines, studied through their prompts:");
+        ImGui::TextDisabled("Mirchandani et al., \"Large Language Models as General Pattern Machines\", CoRL 2023.");
+        ImGui::Separator();
+        const auto row = [](const char* what, const std::string& where) {
+            ImGui::TextUnformatted(what);
+            ImGui::SameLine(140);
+            ImGui::TextDisabled("%s", where.empty() ? "(none)" : where.c_str());
+        };
+        std::string store;
+        try {
+            store = m_store ? m_store->Path() : ResolveStorePath("");
+        } catch (const std::exception& e) {
+            store = e.what();
+        }
+        row("experiment store", store);
+        row("session", session_path);
+        row("tasks", m_catalog.data_label);
+        if (ImGui::Button("Close") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+    }
     for (const char* name : {"Open scene", "Save scene as"}) {
         if (ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
             ImGui::TextUnformatted("Path of the scene file (JSON):");

@@ -20,3 +20,16 @@ void WrappedText(const ImVec4& colour, std::string_view text) {
 }
 
 }  // namespace gpm::ui
+
+namespace gpm::ui {
+
+bool CopyButton(ViewHost& host, const std::string& text, const std::string& what, const char* label) {
+    const bool clicked = ImGui::SmallButton(label);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Copy %s to the clipboard", what.c_str());
+    if (!clicked) return false;
+    ImGui::SetClipboardText(text.c_str());
+    host.SetStatus("copied " + what + " to the clipboard: " + std::to_string(text.size()) + " characters");
+    return true;
+}
+
+}  // namespace gpm::ui

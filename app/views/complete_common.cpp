@@ -293,7 +293,7 @@ void PromptPane(ViewHost& host, const std::string& id, const std::string& prompt
     ImGui::BeginChild("##prompt", ImVec2(width * 0.5f, height), false);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(prompt.c_str());
+    ui::CopyButton(host, prompt, "the prompt");
     widgets::RecordItem(id + "/copy");
     ImGui::SameLine();
     ImGui::TextDisabled("%zu chars, ~%d tokens", prompt.size(),

@@ -20,6 +20,7 @@ public:
     void OnSceneOpened(ViewHost& host) override;
     bool Busy() const override { return m_runner.Running(); }
     void CancelRunning() override { m_runner.Cancel(); }
+    std::vector<Shortcut> Shortcuts() const override { return {{"F5, Ctrl+Enter", "run the trials"}}; }
     std::optional<ViewProgress> Progress() const override;
 
     // Asks the model for the trials of the current task; a problem goes to the error bar.

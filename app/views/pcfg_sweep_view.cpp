@@ -553,7 +553,7 @@ void PcfgSweepView::DrawCanvas(ViewHost& host) {
     DrawRunColumn(host, m_compare, avail.x - half - spacing, h, "##runB");
 }
 
-void PcfgSweepView::DrawRunColumn(ViewHost& /*host*/, int index, float width, float height, const char* id) {
+void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float height, const char* id) {
     const Shown& s = m_runs[static_cast<size_t>(index)];
     const PcfgRunSpec& spec = s.run->spec;
     ImGui::BeginChild(id, ImVec2(width, height), false);
@@ -573,6 +573,7 @@ void PcfgSweepView::DrawRunColumn(ViewHost& /*host*/, int index, float width, fl
         const std::string text = s.summaries.size() > 1 ? FormatPcfgSpreadTable(s.summaries, spec.grid.ks, spec.grid.ws)
                                                         : FormatPcfgTable(s.summaries[0], spec.grid.ks, spec.grid.ws);
         ImGui::SetClipboardText(text.c_str());
+        host.SetStatus("copied the table to the clipboard: " + std::to_string(text.size()) + " characters");
     }
     widgets::RecordItem(std::string("pcfg-sweep/copy/") + (index == m_primary ? "A" : "B"));
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("the table as text, in the layout of `gpm eval pcfg`");
@@ -858,7 +859,7 @@ void PcfgSweepView::DrawCellTasks(ViewHost& host) {
     ui::MonoText(host, r->program);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(r->prompt.c_str());
+    ui::CopyButton(host, r->prompt, "the prompt");
     ui::MonoText(host, r->prompt);
     ImGui::Separator();
     ImGui::TextDisabled("COMPLETION");
@@ -1009,6 +1010,12 @@ std::string PcfgSweepView::TextToDraw() const {
         for (const ResultRecord& r : m_runs[static_cast<size_t>(m_cell_run)].results)
             if (ParsePcfgItemKey(r.item_key) && r.test_index == m_cell_task) text += r.completion.substr(0, 4096) + r.error;
     return text + m_grid_error;
+}
+
+std::vector<Shortcut> PcfgSweepView::Shortcuts() const {
+    return {{"F5, Ctrl+Enter", "run the sweep"},
+            {"Ctrl+click a run", "compare it with the run shown (click again to stop comparing)"},
+            {"Esc", "cancel the sweep (right-click the run > Resume continues it)"}};
 }
 
 }  // namespace gpm

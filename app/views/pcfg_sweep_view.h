@@ -54,6 +54,7 @@ public:
     void LoadState(JsonFields& fields) override;
     void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
+    std::vector<Shortcut> Shortcuts() const override;
     void Predict(ViewHost& host) override { StartRun(host); }
     void CancelRunning() override { Cancel(); }
 

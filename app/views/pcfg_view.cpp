@@ -11,6 +11,8 @@
 
 #include <imgui.h>
 
+#include "app/ui/text.h"
+
 #include "app/views/complete_common.h"
 #include "app/view_host.h"
 #include "app/ui/latency_text.h"
@@ -574,7 +576,7 @@ void PcfgView::DrawPromptPane(ViewHost& host) {
     ImGui::BeginChild("##pcfg_prompt", ImVec2(width * 0.55f, height), false);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(m_prompt.c_str());
+    ui::CopyButton(host, m_prompt, "the prompt");
     widgets::RecordItem("pcfg/copy");
     SameLineIfFits((std::to_string(m_prompt.size()) + " chars").c_str());
     ImGui::BeginChild("##pcfg_prompt_text", ImVec2(0, 0), true);

@@ -216,3 +216,33 @@ TEST_CASE("answer yourself: paint, undo, submit; scored like a model and stored 
     CHECK(results[0].correct == true);
     CHECK(results[0].task_id == "mirror_symmetric");
 }
+
+// ---- the window's small honesties ------------------------------------------------------
+
+TEST_CASE("Ctrl+Z undoes a change of format, alphabet or example order; Ctrl+Shift+Z redoes it") {
+    UiDriver ui;
+    gpm::ArcViewState& s = ui.Arc().State();
+    s.format = "dense";
+    ui.Frame();
+    REQUIRE(ui.Arc().SetToken(1, "b").empty());
+    ui.Frame();
+    ui.Key('Z', /*ctrl=*/true);
+    CHECK(s.format == "dense");
+    CHECK(s.alphabet.empty());  // back to digits
+    ui.Key('Z', /*ctrl=*/true);
+    CHECK(s.format == "listing");
+    CHECK_FALSE(ui.Arc().CanUndoPromptEdit());
+    ui.IO().KeyShift = true;
+    ui.Key('Z', /*ctrl=*/true);
+    ui.IO().KeyShift = false;
+    CHECK(s.format == "dense");
+    // Another task has its own history.
+    ui.Click("nav/task/mirror");
+    CHECK_FALSE(ui.Arc().CanUndoPromptEdit());
+}
+
+TEST_CASE("Copy says in the status line what it copied") {
+    UiDriver ui;
+    ui.Click("prompt/copy");
+    CHECK(ui.wb->Status() == "copied the prompt to the clipboard: " + std::to_string(ui.Arc().CurrentPrompt().size()) + " characters");
+}

@@ -254,7 +254,7 @@ void DrawArcPromptPane(ArcView& arc, ViewHost& host) {
     ImGui::BeginChild("##prompt", ImVec2(prompt_w, height), false);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(prompt.c_str());
+    ui::CopyButton(host, prompt, "the prompt");
     widgets::RecordItem("prompt/copy");
     ImGui::SameLine();
     bool& show_tokens = arc.State().tokens.show;

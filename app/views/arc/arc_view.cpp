@@ -379,6 +379,54 @@ std::string ArcView::ShowRun(ViewHost& host, const std::string& id_or_last) {
     }
 }
 
+// ---- undo and redo of prompt edits ---------------------------------------------------------
+
+void ArcView::TrackPromptEdit() {
+    const PromptEdit now = CurrentEdit();
+    if (m_edit_task != m_state.task) {  // another task: its own history
+        m_edit_task = m_state.task;
+        m_undo.clear();
+        m_redo.clear();
+    } else if (now != m_last_edit) {
+        constexpr size_t kMaxSteps = 200;
+        m_undo.push_back(m_last_edit);
+        if (m_undo.size() > kMaxSteps) m_undo.erase(m_undo.begin());
+        m_redo.clear();
+    }
+    m_last_edit = now;
+}
+
+void ArcView::ApplyEdit(const PromptEdit& edit) {
+    m_state.format = edit.format;
+    m_state.alphabet = edit.alphabet;
+    m_state.order = edit.order;
+    m_last_edit = edit;
+    m_panels.alphabet_edit.clear();
+    m_panels.alphabet_error.clear();
+    InvalidatePrompt();
+}
+
+void ArcView::UndoPromptEdit() {
+    TrackPromptEdit();  // an edit made this frame is undone too
+    if (m_undo.empty()) return;
+    m_redo.push_back(CurrentEdit());
+    ApplyEdit(m_undo.back());
+    m_undo.pop_back();
+}
+
+void ArcView::RedoPromptEdit() {
+    TrackPromptEdit();
+    if (m_redo.empty()) return;
+    m_undo.push_back(CurrentEdit());
+    ApplyEdit(m_redo.back());
+    m_redo.pop_back();
+}
+
+void ArcView::DrawEditMenu(ViewHost&) {
+    if (ImGui::MenuItem("Undo prompt edit", "Ctrl+Z", false, CanUndoPromptEdit() && !Answering())) UndoPromptEdit();
+    if (ImGui::MenuItem("Redo prompt edit", "Ctrl+Shift+Z", false, CanRedoPromptEdit() && !Answering())) RedoPromptEdit();
+}
+
 // ---- answer yourself ------------------------------------------------------------------------
 
 void ArcView::SetAnswering(bool on) {
@@ -581,6 +629,7 @@ void ArcView::PollJob(ViewHost& host) {
 
 void ArcView::Tick(ViewHost& host) {
     PollJob(host);
+    TrackPromptEdit();
     // A scene or the session names the run to show: read once from the store.
     if (!m_state.run.empty() && m_state.run != m_run_loaded && !m_job.Running()) {
         const std::string wanted = m_state.run;
@@ -633,6 +682,7 @@ void ArcView::HandleShortcuts(ViewHost& host, bool typing) {
         SelectTask(shown[pos]);
     }
     if (pressed('T') && !ctrl) m_state.show_truth = !m_state.show_truth;
+    if (ctrl && pressed('Z') && !AnswerEditor()) ImGui::GetIO().KeyShift ? RedoPromptEdit() : UndoPromptEdit();
     if (GridEditor* editor = AnswerEditor()) {
         const bool shift = ImGui::GetIO().KeyShift;
         for (int digit = 0; digit < 10; ++digit)
@@ -654,6 +704,7 @@ std::vector<Shortcut> ArcView::Shortcuts() const {
             {"F5, Ctrl+Enter", "predict the selected task"},
             {"T", "show or hide the expected answer"},
             {"Ctrl+E", "evaluate every task shown"},
+            {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo a change of format, alphabet or example order"},
             {"0 ... 9, F", "answering yourself: pick a colour, brush or fill"},
             {"Ctrl+Z, Ctrl+Shift+Z", "answering yourself: undo, redo"},
             {"Enter", "answering yourself: submit, scored and stored as \"human\""}};

@@ -115,6 +115,14 @@ public:
     // The stored ARC runs over these tasks, newest first (the navigator's run menu).
     std::vector<RunListing> RunsHere(ViewHost& host);
 
+    // ---- undo and redo of the prompt's making (format, alphabet, example order),
+    // per task; edits are noticed once a frame (Tick), whatever made them.
+    bool CanUndoPromptEdit() const { return m_edit_task == m_state.task && !m_undo.empty(); }
+    bool CanRedoPromptEdit() const { return m_edit_task == m_state.task && !m_redo.empty(); }
+    void UndoPromptEdit();
+    void RedoPromptEdit();
+    void DrawEditMenu(ViewHost& host) override;
+
     // ---- answer yourself (human_answer.h)
     // Starts or stops painting the selected task's answers; each test input starts
     // as a copy of its input.
@@ -169,6 +177,18 @@ private:
     std::shared_ptr<const ArcSource> m_source;
     ArcViewState m_state;
     int m_selected = 0;
+    struct PromptEdit {
+        std::string format;
+        std::vector<std::string> alphabet;
+        std::vector<ExampleSlot> order;
+        bool operator==(const PromptEdit&) const = default;
+    };
+    PromptEdit CurrentEdit() const { return {m_state.format, m_state.alphabet, m_state.order}; }
+    void ApplyEdit(const PromptEdit& edit);
+    void TrackPromptEdit();
+    std::vector<PromptEdit> m_undo, m_redo;
+    PromptEdit m_last_edit;
+    std::string m_edit_task;  // the task the undo history is for
     std::map<std::string, ArcShown> m_predictions;  // by task id: the last Predict (F5)
     ArcShownRun m_run;                              // the run the navigator marks
     std::uint64_t m_sequence = 0;                   // orders predictions and run results

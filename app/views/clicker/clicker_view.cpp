@@ -11,6 +11,8 @@
 
 #include <imgui.h>
 
+#include "app/ui/text.h"
+
 #include "app/ui/keys.h"
 #include "app/sweep/clicker_store.h"
 #include "app/views/complete_common.h"
@@ -576,7 +578,7 @@ void ClickerView::DrawPromptPane(ViewHost& host) {
     ImGui::BeginChild("##clicker_prompt", ImVec2(width * 0.6f, height), false);
     ImGui::TextDisabled("PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(m_context.prompt.c_str());
+    ui::CopyButton(host, m_context.prompt, "the prompt");
     ImGui::SameLine();
     ImGui::TextDisabled("%d tokens (%s)", m_context.tokens, ClickerTokenCountName(m_context.counted_by));
     ImGui::BeginChild("##clicker_prompt_text", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar);
@@ -710,5 +712,12 @@ void ClickerView::OnSceneOpened(ViewHost& host) {
 }
 
 std::string ClickerView::TextToDraw() const { return m_last_answer.substr(0, 1024) + m_last_answer_error + m_last_press; }
+
+std::vector<Shortcut> ClickerView::Shortcuts() const {
+    return {{"Space", "reward the last move (when Space is on in the inputs)"},
+            {"Page Down, Right", "reward, from a presenter remote (when it is on)"},
+            {"any gamepad button", "reward (when the gamepad is on)"},
+            {"Esc", "pause the training"}};
+}
 
 }  // namespace gpm

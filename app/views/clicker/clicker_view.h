@@ -68,6 +68,7 @@ public:
     void LoadState(JsonFields& fields) override;
     void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
+    std::vector<Shortcut> Shortcuts() const override;
     void CancelRunning() override { m_paused = true; }
 
     // A press from `via` ("button", "space", ...): true when it counted.

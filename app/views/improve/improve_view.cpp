@@ -12,6 +12,8 @@
 
 #include <imgui.h>
 
+#include "app/ui/text.h"
+
 #include "app/view_host.h"
 #include "app/views/complete_common.h"
 #include "tasks/core/error.h"
@@ -720,7 +722,7 @@ void ImproveView::DrawPromptPane(ViewHost& host) {
     ImGui::BeginChild("##improve_prompt", ImVec2(0, height), false);
     ImGui::TextDisabled("NEXT PROMPT");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Copy")) ImGui::SetClipboardText(m_prompt.c_str());
+    ui::CopyButton(host, m_prompt, "the next prompt");
     widgets::RecordItem(Name() + "/copy");
     ImGui::SameLine();
     const int random = RandomEpisodesOfRun();

@@ -92,6 +92,9 @@ public:
     std::string TextToDraw() const override;
     void Predict(ViewHost& host) override { Start(host); }
     void CancelRunning() override { Stop(); }
+    std::vector<Shortcut> Shortcuts() const override {
+        return {{"F5, Ctrl+Enter", "start the run"}, {"Esc", "stop it (the store keeps the episodes done)"}};
+    }
 
     // The run controls. Start: a new stored run of the inspector's settings (or
     // Resume when paused); Step from idle starts one paused and takes a step.
