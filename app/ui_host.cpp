@@ -3,6 +3,7 @@
 #include <cfloat>
 
 #include "app/ui/keys.h"
+#include "render/png.h"
 #include "app/ui/symbols.h"
 #include "app/workbench.h"
 
@@ -90,6 +91,12 @@ bool UiHost::Frame(Workbench& workbench, bool draw) {
     workbench.Frame();
     ImGui::Render();
     if (draw) m_backend->RenderDrawData(ImGui::GetDrawData());
+    if (std::string path; workbench.TakePngExport(&path)) {
+        std::string error;
+        if (!draw) m_backend->RenderDrawData(ImGui::GetDrawData());
+        render::WritePng(path, m_backend->Capture(), &error);
+        workbench.FinishPngExport(path, error);
+    }
     return true;
 }
 

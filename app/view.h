@@ -63,6 +63,9 @@ public:
     virtual void HandleShortcuts(ViewHost&, bool /*typing*/) {}
     // The view's own items in the Run menu, between Predict and Cancel.
     virtual void DrawRunMenu(ViewHost&) {}
+    // The stored run whose results the view shows ("" = none): File > Export run
+    // results writes it.
+    virtual std::string ShownRunId() const { return ""; }
     // The Edit menu's items (undo, redo of the view's edits); none by default.
     virtual void DrawEditMenu(ViewHost&) {}
     // The view's keys, listed first in the F1 dialog.

@@ -2,6 +2,12 @@
 // must cover. The frame itself is in workbench_frame.cpp.
 #include "app/workbench.h"
 
+#include <filesystem>
+
+#include "app/cli/output_guard.h"
+#include "app/store/atomic_file.h"
+#include "app/store/run_export.h"
+
 #include <algorithm>
 
 #include "app/models/panel_server_config.h"
@@ -154,6 +160,65 @@ ExperimentStore* Workbench::Store() {
         SetError(std::string("cannot open the experiment store: ") + e.what() + " (set $GPM_STORE to another file)");
     }
     return m_store.get();
+}
+
+// ---- exports ------------------------------------------------------------------------------
+
+namespace {
+// Exports never replace anything: not the store, not a scene, not an earlier export.
+std::string RefuseOutput(const std::string& path, ExperimentStore* store) {
+    if (path.empty()) return "type a file name first";
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) return path + " exists: choose another name (exports never replace a file)";
+    return OutputConflict("export", path, {.store = store ? store->Path() : ""});
+}
+
+bool EndsWith(const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+}  // namespace
+
+std::string Workbench::RequestPngExport(const std::string& path) {
+    if (!EndsWith(path, ".png")) return path + ": the file name must end in .png";
+    if (std::string refused = RefuseOutput(path, m_store.get()); !refused.empty()) return refused;
+    m_png_due = path;
+    m_png_frames = 0;
+    return "";
+}
+
+bool Workbench::TakePngExport(std::string* path) {
+    // The frame that closed the dialog still shows it: the next one is the view.
+    if (m_png_due.empty() || ++m_png_frames < 2) return false;
+    *path = m_png_due;
+    m_png_due.clear();
+    return true;
+}
+
+void Workbench::FinishPngExport(const std::string& path, const std::string& error) {
+    if (!error.empty()) return SetError("could not export the view: " + error);
+    const View* view = ActiveView();
+    SetStatus("exported " + (view ? view->Title() : std::string("the view")) + " to " + path);
+}
+
+std::string Workbench::ExportRunResults(const std::string& path) {
+    const View* view = ActiveView();
+    const std::string run_id = view ? view->ShownRunId() : "";
+    if (run_id.empty()) return "this view shows no stored run: run or choose one first";
+    const std::string format = EndsWith(path, ".csv") ? "csv" : EndsWith(path, ".jsonl") ? "jsonl" : "";
+    if (format.empty()) return path + ": the file name must end in .jsonl or .csv";
+    ExperimentStore* store = Store();
+    if (!store) return "no experiment store";
+    if (std::string refused = RefuseOutput(path, store); !refused.empty()) return refused;
+    try {
+        const std::optional<RunRecord> run = store->FindRun(run_id);
+        if (!run) return "run " + run_id + " is no longer in " + store->Path();
+        const std::vector<ResultRecord> results = store->Results(run->id);
+        WriteFileAtomically(path, FormatRunResults(*run, results, format));
+        SetStatus("run " + run->id + ": " + std::to_string(results.size()) + " results written to " + path);
+        return "";
+    } catch (const std::exception& e) {
+        return std::string(e.what());
+    }
 }
 
 // ---- text the fonts must cover -------------------------------------------------------------

@@ -58,6 +58,18 @@ public:
     std::string session_path;  // Ctrl+S writes here ("" = saving sessions is off)
     bool quit_requested = false;
 
+    // ---- exports from the File menu; outputs never replace a file or the store
+    // Asks for the next frame, as drawn, in a PNG file at the window's size (the
+    // host captures it: TakePngExport); returns why not ("" = asked).
+    std::string RequestPngExport(const std::string& path);
+    // For the host, after drawing a frame: the path to capture into, once a frame
+    // without the export dialog was drawn.
+    bool TakePngExport(std::string* path);
+    void FinishPngExport(const std::string& path, const std::string& error);
+    // Writes the results of the active view's shown run (jsonl or csv, by the file's
+    // extension); returns why not ("" = written, said in the status line).
+    std::string ExportRunResults(const std::string& path);
+
     // Snapshots: every view finishes its background computations before a frame.
     void SetSynchronous(bool on);
 
@@ -101,6 +113,9 @@ private:
 
     std::string m_path_input;  // the path typed in the open/save popups
     bool m_open_popup = false, m_save_popup = false, m_help_popup = false, m_about_popup = false;
+    bool m_png_popup = false, m_results_popup = false;
+    std::string m_png_due;  // the export asked for, captured after the next frame
+    int m_png_frames = 0;
 
     AppState m_state;
     ViewCatalog m_catalog;

@@ -49,6 +49,11 @@ void Workbench::DrawMenuBar() {
         if (ImGui::MenuItem("Save session", "Ctrl+S", false, !session_path.empty())) SaveSceneAs(session_path);
         if (ImGui::MenuItem("Save scene as...")) m_save_popup = true;
         ImGui::Separator();
+        if (ImGui::MenuItem("Export view as PNG...")) m_png_popup = true;
+        const View* shown = ActiveView();
+        if (ImGui::MenuItem("Export run results...", nullptr, false, shown && !shown->ShownRunId().empty()))
+            m_results_popup = true;
+        ImGui::Separator();
         if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit_requested = true;
         ImGui::EndMenu();
     }
@@ -98,6 +103,32 @@ void Workbench::DrawPopups() {
         row("session", session_path);
         row("tasks", m_catalog.data_label);
         if (ImGui::Button("Close") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+    }
+    if (m_png_popup || m_results_popup) {
+        ImGui::OpenPopup(m_png_popup ? "Export view as PNG" : "Export run results");
+        if (m_path_input.empty() || m_path_input.ends_with(".json")) m_path_input = m_png_popup ? "view.png" : "results.jsonl";
+        m_png_popup = m_results_popup = false;
+    }
+    for (const char* name : {"Export view as PNG", "Export run results"}) {
+        if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
+        const bool png = std::string(name) == "Export view as PNG";
+        const View* view = ActiveView();
+        if (png) ImGui::Text("The window as it is now, %.0f x %.0f, as a PNG file:", ImGui::GetIO().DisplaySize.x, ImGui::GetIO().DisplaySize.y);
+        else ImGui::Text("The results of run %s, one line each (.jsonl) or as a table (.csv):", view ? view->ShownRunId().c_str() : "");
+        ImGui::SetNextItemWidth(480);
+        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+        const bool enter = ImGui::InputText("##export_path", &m_path_input, ImGuiInputTextFlags_EnterReturnsTrue);
+        widgets::RecordItem("export/path");
+        const bool ok = ImGui::Button("Export") || enter;
+        widgets::RecordItem("export/ok");
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
+        if (ok) {
+            const std::string refused = png ? RequestPngExport(m_path_input) : ExportRunResults(m_path_input);
+            if (refused.empty()) ImGui::CloseCurrentPopup();
+            else SetError(refused);  // the dialog stays open with the name to correct
+        }
         ImGui::EndPopup();
     }
     for (const char* name : {"Open scene", "Save scene as"}) {

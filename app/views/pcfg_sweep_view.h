@@ -55,6 +55,11 @@ public:
     void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
     std::vector<Shortcut> Shortcuts() const override;
+    std::string ShownRunId() const override {
+        return m_primary >= 0 && m_primary < static_cast<int>(m_runs.size()) && m_runs[static_cast<size_t>(m_primary)].stored
+                   ? m_runs[static_cast<size_t>(m_primary)].run->run.id
+                   : "";
+    }
     void Predict(ViewHost& host) override { StartRun(host); }
     void CancelRunning() override { Cancel(); }
 

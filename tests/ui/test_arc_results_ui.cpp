@@ -4,12 +4,16 @@
 // model's context as `gpm eval arc --context` does.
 #include <doctest/doctest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "app/sources/tokenizer_source.h"
 #include "app/ui/keys.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_state.h"
+#include "render/png.h"
 #include "tests/skip.h"
 #include "tests/ui/ui_driver.h"
 
@@ -245,4 +249,63 @@ TEST_CASE("Copy says in the status line what it copied") {
     UiDriver ui;
     ui.Click("prompt/copy");
     CHECK(ui.wb->Status() == "copied the prompt to the clipboard: " + std::to_string(ui.Arc().CurrentPrompt().size()) + " characters");
+}
+
+TEST_CASE("File > Export view as PNG writes the window as drawn, and never replaces a file or the store") {
+    FreshStore("ui-export-png");
+    const std::string dir = std::string(GPM_BINARY_DIR) + "/ui-export";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    UiDriver ui;
+    ui.Click("arc/predict");
+    const std::string path = dir + "/arc.png";
+    REQUIRE(ui.wb->RequestPngExport(path).empty());
+    ui.Frame();
+    ui.Frame();
+    REQUIRE(std::filesystem::exists(path));
+    CHECK(ui.wb->Status() == "exported ARC grids to " + path);
+    gpm::render::Image written;
+    std::string error;
+    REQUIRE_MESSAGE(gpm::render::ReadPng(path, &written, &error), error);
+    CHECK(written.width == 1280);
+    CHECK(written.height == 800);
+    // The same pixels as the window draws them, the status line aside (it now says
+    // that the export is done).
+    ui.Frame();
+    const gpm::render::Image now = ui.host->Capture();
+    REQUIRE(now.width == written.width);
+    int differing = 0;
+    for (int y = 0; y < written.height - 30; ++y)
+        for (int x = 0; x < written.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const size_t i = (static_cast<size_t>(y) * written.width + x) * 4 + c;
+                differing += std::abs(int(written.rgba[i]) - int(now.rgba[i])) > 2;
+            }
+    CHECK(differing == 0);
+
+    CHECK(ui.wb->RequestPngExport(path).find("exists") != std::string::npos);
+    CHECK(ui.wb->RequestPngExport(dir + "/arc.jpg").find("must end in .png") != std::string::npos);
+}
+
+TEST_CASE("File > Export run results writes the shown run's results, as gpm runs export does") {
+    FreshStore("ui-export-results");
+    const std::string dir = std::string(GPM_BINARY_DIR) + "/ui-export-results";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    UiDriver ui;
+    CHECK(ui.wb->ExportRunResults(dir + "/none.jsonl").find("no stored run") != std::string::npos);
+    ui.Click("nav/evaluate");
+    WaitForJob(ui);
+    const std::string path = dir + "/run.jsonl";
+    REQUIRE(ui.wb->ExportRunResults(path).empty());
+    std::ifstream in(path);
+    int lines = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++lines;
+        CHECK(line.find("\"run\":\"" + ui.Arc().ShownRunId() + "\"") != std::string::npos);
+    }
+    CHECK(lines == 8);
+    CHECK(ui.wb->ExportRunResults(path).find("exists") != std::string::npos);
+    CHECK(ui.wb->ExportRunResults(dir + "/run.txt").find(".jsonl or .csv") != std::string::npos);
+    REQUIRE(ui.wb->ExportRunResults(dir + "/run.csv").empty());
 }

@@ -122,6 +122,7 @@ public:
     void UndoPromptEdit();
     void RedoPromptEdit();
     void DrawEditMenu(ViewHost& host) override;
+    std::string ShownRunId() const override { return m_run.run.id; }
 
     // ---- answer yourself (human_answer.h)
     // Starts or stops painting the selected task's answers; each test input starts
