@@ -56,6 +56,7 @@ struct ModelSettings {
 struct DataSettings {
     std::string arc_dir;         // "" = --arc-dir, $GPM_ARC_DIR, or the demo tasks
     std::string split = "all";   // training | evaluation | all
+    std::vector<std::string> recent;  // task folders opened from the window, newest first
 };
 
 struct AppState {

@@ -45,6 +45,7 @@ std::string SceneToJson(const AppState& s) {
                    {"inspector_width", s.layout.inspector_width},
                    {"prompt_height", s.layout.prompt_height}};
     j["data"] = {{"arc_dir", s.data.arc_dir}, {"split", s.data.split}};
+    if (!s.data.recent.empty()) j["data"]["recent"] = s.data.recent;
     for (const auto& [name, state] : s.views) j[name] = state;
     // Model settings only: API keys never enter a scene.
     j["model"] = {{"name", s.model.name},
@@ -135,6 +136,7 @@ AppState SceneFromJson(const std::string& text, const std::string& label) {
     s.data.split = data.String("split", s.data.split);
     if (!ParseArcSplit(s.data.split))
         throw InputError(data.Path("split") + ": expected training, evaluation or all, got \"" + s.data.split + "\"");
+    s.data.recent = data.StringArray("recent");
     data.RejectUnknown();
 
     JsonFields model = root.Object("model");

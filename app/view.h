@@ -63,6 +63,9 @@ public:
     virtual void HandleShortcuts(ViewHost&, bool /*typing*/) {}
     // The view's own items in the Run menu, between Predict and Cancel.
     virtual void DrawRunMenu(ViewHost&) {}
+    // Opens a folder of tasks (File > Open task folder); returns why not, or
+    // "no tasks here" from views that show none (the default).
+    virtual std::string OpenTaskFolder(ViewHost&, const std::string&, const std::string&) { return "no tasks here"; }
     // The stored run whose results the view shows ("" = none): File > Export run
     // results writes it.
     virtual std::string ShownRunId() const { return ""; }

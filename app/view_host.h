@@ -47,6 +47,10 @@ public:
     // ---- the experiment store, opened on first use; nullptr with the error shown
     virtual ExperimentStore* Store() = 0;
 
+    // ---- the task folder a view opened (File > Open task folder): kept in the
+    // session, named in the status bar
+    virtual void SetDataSource(const std::string& dir, const std::string& split, const std::string& label) = 0;
+
     // ---- messages: the error bar and the status line
     virtual void SetError(std::string message) = 0;
     virtual void SetStatus(std::string message) = 0;

@@ -221,6 +221,36 @@ std::string Workbench::ExportRunResults(const std::string& path) {
     }
 }
 
+// ---- task folders ---------------------------------------------------------------------------
+
+void Workbench::SetDataSource(const std::string& dir, const std::string& split, const std::string& label) {
+    m_state.data.arc_dir = dir;
+    m_state.data.split = split;
+    m_catalog.data_label = label;
+    auto& recent = m_state.data.recent;
+    recent.erase(std::remove(recent.begin(), recent.end(), dir), recent.end());
+    recent.insert(recent.begin(), dir);
+    constexpr size_t kRecent = 8;
+    if (recent.size() > kRecent) recent.resize(kRecent);
+}
+
+std::string Workbench::OpenTaskFolder(const std::string& dir, const std::string& split) {
+    if (dir.empty()) return "choose a folder or an ARC task file first";
+    // The view that shows tasks: the active one if it does, else the first that does.
+    std::string refused;
+    std::vector<View*> order;
+    if (View* active = ActiveView()) order.push_back(active);
+    for (const auto& view : m_views) order.push_back(view.get());
+    for (View* view : order) {
+        refused = view->OpenTaskFolder(*this, dir, split);
+        if (refused != "no tasks here") {
+            if (refused.empty()) m_state.view = view->Name();
+            return refused;
+        }
+    }
+    return "no view shows task folders";
+}
+
 // ---- text the fonts must cover -------------------------------------------------------------
 
 std::string Workbench::TextToDraw() const {

@@ -17,6 +17,7 @@
 #include "app/panels/panel_state.h"
 #include "app/store/experiment_store.h"
 #include "app/view.h"
+#include "widgets/file_browser.h"
 #include "app/view_host.h"
 #include "tasks/model/model.h"
 
@@ -86,6 +87,9 @@ public:
     // nullptr with the error shown when it cannot be opened.
     ExperimentStore* Store() override;
     void OpenView(const std::string& name, const nlohmann::json& selection) override;
+    void SetDataSource(const std::string& dir, const std::string& split, const std::string& label) override;
+    // File > Open task folder: the view that shows tasks opens `dir`; "" = done.
+    std::string OpenTaskFolder(const std::string& dir, const std::string& split);
     void SetError(std::string message) override { m_error = std::move(message); }
     const std::string& Error() const { return m_error; }
     void ClearError() { m_error.clear(); }
@@ -113,7 +117,9 @@ private:
 
     std::string m_path_input;  // the path typed in the open/save popups
     bool m_open_popup = false, m_save_popup = false, m_help_popup = false, m_about_popup = false;
-    bool m_png_popup = false, m_results_popup = false;
+    bool m_png_popup = false, m_results_popup = false, m_folder_popup = false;
+    std::string m_folder_split = "all";
+    widgets::FileBrowserState m_browser;
     std::string m_png_due;  // the export asked for, captured after the next frame
     int m_png_frames = 0;
 

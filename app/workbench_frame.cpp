@@ -45,6 +45,13 @@ void Workbench::HandleShortcuts() {
 void Workbench::DrawMenuBar() {
     if (!ImGui::BeginMenuBar()) return;
     if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("Open task folder...")) m_folder_popup = true;
+        if (!m_state.data.recent.empty() && ImGui::BeginMenu("Recent task folders")) {
+            for (const std::string& dir : m_state.data.recent)
+                if (ImGui::MenuItem(dir.c_str()))
+                    if (const std::string error = OpenTaskFolder(dir, m_state.data.split); !error.empty()) SetError(error);
+            ImGui::EndMenu();
+        }
         if (ImGui::MenuItem("Open scene...", "Ctrl+O")) m_open_popup = true;
         if (ImGui::MenuItem("Save session", "Ctrl+S", false, !session_path.empty())) SaveSceneAs(session_path);
         if (ImGui::MenuItem("Save scene as...")) m_save_popup = true;
@@ -109,6 +116,34 @@ void Workbench::DrawPopups() {
         ImGui::OpenPopup(m_png_popup ? "Export view as PNG" : "Export run results");
         if (m_path_input.empty() || m_path_input.ends_with(".json")) m_path_input = m_png_popup ? "view.png" : "results.jsonl";
         m_png_popup = m_results_popup = false;
+    }
+    if (m_folder_popup) {
+        ImGui::OpenPopup("Open task folder");
+        m_folder_popup = false;
+        m_folder_split = m_state.data.split;
+        if (m_browser.folder.empty() && !m_state.data.arc_dir.empty()) m_browser.folder = m_state.data.arc_dir;
+    }
+    if (ImGui::BeginPopupModal("Open task folder", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::TextUnformatted("A folder of ARC task files (.json, at any depth), or one task file:");
+        ImGui::BeginChild("##browser", ImVec2(560, 330), false);
+        bool open = widgets::DrawFileBrowser("folder", m_browser, {.extensions = {".json"}, .height = 260.0f});
+        ImGui::EndChild();
+        ImGui::TextUnformatted("split");
+        for (const char* split : {"all", "training", "evaluation"}) {
+            ImGui::SameLine();
+            if (ImGui::RadioButton(split, m_folder_split == split)) m_folder_split = split;
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("For the ARC corpus's folders: training/ and evaluation/ inside the folder");
+        open = ImGui::Button("Open") || open;
+        widgets::RecordItem("folder/open");
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
+        if (open) {
+            const std::string error = OpenTaskFolder(m_browser.path, m_folder_split);
+            if (error.empty()) ImGui::CloseCurrentPopup();
+            else SetError(error);  // the dialog stays, with the path to correct
+        }
+        ImGui::EndPopup();
     }
     for (const char* name : {"Export view as PNG", "Export run results"}) {
         if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;

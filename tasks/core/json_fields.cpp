@@ -42,6 +42,20 @@ std::string JsonFields::String(std::string_view key, const std::string& fallback
     return v->get<std::string>();
 }
 
+std::vector<std::string> JsonFields::StringArray(std::string_view key) {
+    std::vector<std::string> out;
+    const nlohmann::json* v = Get(key);
+    if (!v) return out;
+    if (!v->is_array()) throw InputError(Path(key) + ": expected an array of strings, got " + JsonTypeName(*v));
+    for (size_t i = 0; i < v->size(); ++i) {
+        const auto& item = (*v)[i];
+        if (!item.is_string())
+            throw InputError(Path(key) + "[" + std::to_string(i) + "]: expected a string, got " + JsonTypeName(item));
+        out.push_back(item.get<std::string>());
+    }
+    return out;
+}
+
 long long JsonFields::Integer(std::string_view key, long long fallback, long long min, long long max) {
     const nlohmann::json* v = Get(key);
     if (!v) return fallback;

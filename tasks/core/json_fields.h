@@ -5,6 +5,7 @@
 // "tsak", which would otherwise be silently ignored.
 #include <set>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,8 @@ public:
     long long Integer(std::string_view key, long long fallback, long long min, long long max);
     double Number(std::string_view key, double fallback, double min, double max);
     bool Boolean(std::string_view key, bool fallback);
+    // An array of strings; absent gives an empty one.
+    std::vector<std::string> StringArray(std::string_view key);
     // Sub-object reader; throws if present and not an object. Absent gives an empty one.
     JsonFields Object(std::string_view key);
     // "scene.json: arc.order" for messages about a field's contents.

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "app/scene.h"
 #include "app/sources/tokenizer_source.h"
 #include "app/ui/keys.h"
 #include "app/store/experiment_store.h"
@@ -308,4 +309,35 @@ TEST_CASE("File > Export run results writes the shown run's results, as gpm runs
     CHECK(ui.wb->ExportRunResults(path).find("exists") != std::string::npos);
     CHECK(ui.wb->ExportRunResults(dir + "/run.txt").find(".jsonl or .csv") != std::string::npos);
     REQUIRE(ui.wb->ExportRunResults(dir + "/run.csv").empty());
+}
+
+TEST_CASE("File > Open task folder shows another folder's tasks, remembers it, and refuses a bad one keeping the tasks") {
+    FreshStore("ui-open-folder");
+    const std::filesystem::path dir = std::filesystem::path(GPM_BINARY_DIR) / "ui-open-folder";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "mine");
+    const std::filesystem::path demo = std::filesystem::path(GPM_SOURCE_DIR) / "assets/demo/arc";
+    std::filesystem::copy_file(demo / "grow.json", dir / "mine/grow.json");
+    std::filesystem::copy_file(demo / "recolor.json", dir / "mine/recolor.json");
+
+    UiDriver ui;
+    ui.Click("arc/predict");
+    REQUIRE(ui.wb->OpenTaskFolder((dir / "mine").string(), "all").empty());
+    ui.Frame();
+    CHECK(ui.Arc().Source().set.tasks.size() == 2);
+    CHECK(ui.Arc().SelectedTask()->id == "grow");
+    CHECK(ui.Arc().Shown("corners") == nullptr);  // what was shown went with the old tasks
+    CHECK(ui.wb->State().data.arc_dir == ui.Arc().Source().path);
+    REQUIRE_FALSE(ui.wb->State().data.recent.empty());
+    CHECK(ui.wb->State().data.recent.front() == ui.Arc().Source().path);
+    CHECK(ui.wb->Status().find("2 tasks from") == 0);
+
+    const std::string error = ui.wb->OpenTaskFolder((dir / "nothing-here").string(), "all");
+    CHECK_FALSE(error.empty());
+    CHECK(ui.Arc().Source().set.tasks.size() == 2);
+
+    // The session remembers the folder and the recent list.
+    const gpm::AppState saved = ui.wb->StateForSession();
+    const gpm::AppState read = gpm::SceneFromJson(gpm::SceneToJson(saved), "session.json");
+    CHECK(read.data.recent == saved.data.recent);
 }

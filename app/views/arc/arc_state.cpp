@@ -8,20 +8,6 @@
 namespace gpm {
 namespace {
 
-std::vector<std::string> ReadStringArray(JsonFields& f, std::string_view key) {
-    std::vector<std::string> out;
-    const nlohmann::json* v = f.Get(key);
-    if (!v) return out;
-    if (!v->is_array()) throw InputError(f.Path(key) + ": expected an array of strings, got " + JsonTypeName(*v));
-    for (size_t i = 0; i < v->size(); ++i) {
-        const auto& item = (*v)[i];
-        if (!item.is_string())
-            throw InputError(f.Path(key) + "[" + std::to_string(i) + "]: expected a string, got " + JsonTypeName(item));
-        out.push_back(item.get<std::string>());
-    }
-    return out;
-}
-
 std::vector<ExampleSlot> ReadOrder(JsonFields& f) {
     std::vector<ExampleSlot> slots;
     const nlohmann::json* v = f.Get("order");
@@ -65,7 +51,7 @@ ArcViewState ArcStateFromJson(JsonFields& f) {
     s.format = f.String("format", s.format);
     if (!FindGridFormat(s.format))
         throw InputError(f.Path("format") + ": unknown format \"" + s.format + "\" (expected " + GridFormatNames() + ")");
-    s.alphabet = ReadStringArray(f, "alphabet");
+    s.alphabet = f.StringArray("alphabet");
     if (!s.alphabet.empty() && s.alphabet.size() != 10)
         throw InputError(f.Path("alphabet") + ": expected 10 tokens, one per ARC colour, got " +
                          std::to_string(s.alphabet.size()));

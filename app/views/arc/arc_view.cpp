@@ -86,6 +86,36 @@ void ArcView::CheckAgainstTasks(const ArcViewState& s, const std::string& where)
 
 std::string ArcView::DataLabel() const { return m_source->label; }
 
+std::string ArcView::OpenTaskFolder(ViewHost& host, const std::string& dir, const std::string& split) {
+    if (m_job.Running()) return "a job is running: wait for it or cancel it (Esc)";
+    std::shared_ptr<const ArcSource> loaded;
+    try {
+        loaded = std::make_shared<const ArcSource>(LoadArcSource(dir, "", split));
+    } catch (const std::exception& e) {
+        return std::string(e.what());
+    }
+    if (loaded->set.tasks.empty()) return dir + ": no ARC task files here";
+    m_budget.Forget();  // its worker reads the old tasks
+    m_source = std::move(loaded);
+    m_selected = 0;
+    m_state.task = m_source->set.tasks.front().id;
+    m_state.test_index = 0;
+    m_state.order.clear();
+    m_state.filter.clear();
+    m_state.run.clear();
+    m_run = ArcShownRun{};
+    m_run_loaded.clear();
+    m_predictions.clear();
+    m_panels.human = HumanAnswerState{};
+    m_panels.example_tokens_key.clear();
+    m_panels.scroll_to_selected = true;
+    InvalidatePrompt();
+    host.SetDataSource(m_source->path, m_source->split, m_source->label);
+    host.SetStatus(std::to_string(m_source->set.tasks.size()) + " tasks from " + m_source->label +
+                   (m_source->set.errors.empty() ? "" : ", " + std::to_string(m_source->set.errors.size()) + " files skipped"));
+    return "";
+}
+
 void ArcView::DrawNavigator(ViewHost& host) { DrawArcNavigator(*this, host); }
 void ArcView::DrawCanvas(ViewHost& host) { DrawArcCanvas(*this, host); }
 void ArcView::DrawInspector(ViewHost& host) { DrawArcInspector(*this, host); }

@@ -123,6 +123,9 @@ public:
     void RedoPromptEdit();
     void DrawEditMenu(ViewHost& host) override;
     std::string ShownRunId() const override { return m_run.run.id; }
+    // Loads another folder (or ARC task file) and shows its first task; what was shown
+    // for the old tasks (predictions, the run, answers, counts) goes with them.
+    std::string OpenTaskFolder(ViewHost& host, const std::string& dir, const std::string& split) override;
 
     // ---- answer yourself (human_answer.h)
     // Starts or stops painting the selected task's answers; each test input starts

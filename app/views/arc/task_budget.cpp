@@ -42,6 +42,16 @@ TaskBudget::Answer TaskBudget::Count(const std::vector<ArcTask>* tasks, BudgetSe
     return answer;
 }
 
+void TaskBudget::Forget() {
+    if (m_stop) *m_stop = true;
+    if (m_pending.valid()) m_pending.wait();
+    m_pending = {};
+    m_wanted_key.clear();
+    m_counted = m_pending_settings = {};
+    m_tokens.clear();
+    m_error.clear();
+}
+
 void TaskBudget::Update(const std::vector<ArcTask>& tasks, const BudgetSettings& settings) {
     const std::string key = settings.Key();
     if (key == m_wanted_key) return;

@@ -37,6 +37,8 @@ public:
     void Update(const std::vector<ArcTask>& tasks, const BudgetSettings& settings);
     // Takes the worker's answer when it is ready.
     void Poll();
+    // Stops a count in progress and forgets every count: before the tasks go.
+    void Forget();
     // The counts of the settings last finished; -1 for a task whose prompt cannot be
     // written (e.g. a symbol without a token).
     std::optional<int> Tokens(size_t task) const;

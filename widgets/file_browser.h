@@ -1,0 +1,33 @@
+#pragma once
+// A small file browser for the window's path fields (no file dialog is packaged for
+// ImGui): the folder's sub-folders, then its files with the wanted extensions, a
+// line to go up, and the path typed or picked. In the style of ImGui: the caller owns
+// the state, the widget returns what the user did.
+#include <string>
+#include <vector>
+
+namespace gpm::widgets {
+
+struct FileBrowserState {
+    std::string folder;  // the folder listed ("" = the current directory)
+    std::string path;    // the path typed or picked
+    // What the listing holds, read when the folder changes.
+    struct Entry {
+        std::string name;
+        bool folder = false;
+    };
+    std::vector<Entry> entries;
+    std::string listed;  // the folder the entries are of
+    std::string error;   // why it cannot be listed
+};
+
+struct FileBrowserOptions {
+    std::vector<std::string> extensions;  // files shown: ".json"; empty = folders only
+    float height = 260.0f;
+};
+
+// Draws the path field and the listing. Returns true when the user chose: Enter in
+// the field, or a double click on a file (a double click on a folder opens it).
+bool DrawFileBrowser(const char* id, FileBrowserState& state, const FileBrowserOptions& options);
+
+}  // namespace gpm::widgets
