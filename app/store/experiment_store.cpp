@@ -147,6 +147,8 @@ enum StatementId {
     kCacheSize,
     kDeleteRun,
     kDeleteResult,
+    kPutBatch,
+    kBatches,
     kStatementCount
 };
 
@@ -196,8 +198,10 @@ RunRecord ReadRun(const Use& row, int first = 0) {
     return run;
 }
 
-constexpr const char* kSchema = R"sql(
-CREATE TABLE IF NOT EXISTS runs (
+// The runs table under `name` (the upgrade to 4 builds it anew: SQLite cannot change
+// a CHECK in place).
+std::string RunsTable(const char* name) {
+    return std::string("CREATE TABLE IF NOT EXISTS ") + name + R"sql( (
     id              TEXT PRIMARY KEY,
     created_at      TEXT NOT NULL,
     family          TEXT NOT NULL,
@@ -210,10 +214,14 @@ CREATE TABLE IF NOT EXISTS runs (
     seeds           TEXT NOT NULL,
     source          TEXT NOT NULL,
     program_version TEXT NOT NULL,
-    status          TEXT NOT NULL CHECK (status IN ('running', 'finished', 'cancelled')),
+    status          TEXT NOT NULL CHECK (status IN ('running', 'finished', 'cancelled', 'exported', 'submitted')),
     item_count      INTEGER NOT NULL,
     updated_at      TEXT NOT NULL
 );
+)sql";
+}
+
+constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS results (
     run_id            TEXT NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
     item_key          TEXT NOT NULL,
@@ -248,13 +256,30 @@ CREATE TABLE IF NOT EXISTS cache (
     completions TEXT NOT NULL,
     created_at  TEXT NOT NULL
 );
+CREATE TABLE IF NOT EXISTS batches (
+    run_id         TEXT NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+    part           INTEGER NOT NULL,
+    file           TEXT NOT NULL,
+    lines          INTEGER NOT NULL,
+    base_url       TEXT NOT NULL,
+    input_file_id  TEXT NOT NULL,
+    batch_id       TEXT NOT NULL,
+    status         TEXT NOT NULL,
+    output_file_id TEXT NOT NULL,
+    error_file_id  TEXT NOT NULL,
+    updated_at     TEXT NOT NULL,
+    PRIMARY KEY (run_id, part)
+);
 )sql";
 
 // 2 (never released; two branches each made one) and 3 added the results columns
 // below: error_kind, truncated and tokens (per-token logprobs), and input_hash (the
 // task hash a resume compares). Schema 1 and 2 stores gain the ones they lack when
 // opened for writing; opened read-only they read them as the defaults.
-constexpr int kSchemaVersion = 3;
+// 4 added the run statuses exported and submitted (batch files, app/batch/) and the
+// batches table; older stores get both when opened for writing (the runs table is
+// built anew with its rows), and read the same as before when opened read-only.
+constexpr int kSchemaVersion = 4;
 
 struct AddedColumn {
     const char* name;
@@ -276,6 +301,17 @@ std::vector<std::string> ResultsTableColumns(sqlite3* db) {
         if (const unsigned char* name = sqlite3_column_text(stmt, 1)) names.emplace_back(reinterpret_cast<const char*>(name));
     sqlite3_finalize(stmt);
     return names;
+}
+
+bool TableExists(sqlite3* db, const char* name) {
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1", -1, &stmt, nullptr) !=
+        SQLITE_OK)
+        return false;
+    sqlite3_bind_text(stmt, 1, name, -1, SQLITE_STATIC);
+    const bool found = sqlite3_step(stmt) == SQLITE_ROW;
+    sqlite3_finalize(stmt);
+    return found;
 }
 
 bool Has(const std::vector<std::string>& names, const char* name) {
@@ -334,7 +370,9 @@ ExperimentStore::ExperimentStore(const std::string& path, bool read_only) : m_pa
             if (rc != SQLITE_ROW) Fail("journal mode");
             if (mode != "wal") throw StoreError(path + ": the store needs WAL mode, SQLite gave \"" + mode + "\"");
             Exec("PRAGMA synchronous=NORMAL");
-            Exec("PRAGMA foreign_keys=ON");
+            // Off while the schema is made or upgraded: rebuilding the runs table drops the
+            // old one, which would otherwise delete every result with it (ON DELETE CASCADE).
+            Exec("PRAGMA foreign_keys=OFF");
             // Two processes creating the store at once: the second waits, then sees it.
             Exec("BEGIN IMMEDIATE");
             const int version = schema_version();
@@ -342,7 +380,15 @@ ExperimentStore::ExperimentStore(const std::string& path, bool read_only) : m_pa
                 Exec("ROLLBACK");
                 throw newer(version);
             }
+            Exec(RunsTable("runs").c_str());
             Exec(kSchema);
+            if (version >= 1 && version < 4) {
+                Exec(RunsTable("runs_v4").c_str());
+                Exec(("INSERT INTO runs_v4 (" + std::string(kRunColumns) + ", updated_at) SELECT " + kRunColumns +
+                      ", updated_at FROM runs").c_str());
+                Exec("DROP TABLE runs");
+                Exec("ALTER TABLE runs_v4 RENAME TO runs");
+            }
             if (version >= 1 && version < kSchemaVersion) {
                 const std::vector<std::string> present = ResultsTableColumns(m_db);
                 for (const AddedColumn& c : kAddedResultColumns)
@@ -351,6 +397,7 @@ ExperimentStore::ExperimentStore(const std::string& path, bool read_only) : m_pa
             }
             Exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
             Exec("COMMIT");
+            Exec("PRAGMA foreign_keys=ON");
         }
         // The SELECT list of results: kResultColumns, with the columns this file lacks
         // (read-only, not upgraded) read as their defaults.
@@ -406,6 +453,13 @@ ExperimentStore::ExperimentStore(const std::string& path, bool read_only) : m_pa
         statements[kCacheSize] = "SELECT COUNT(*) FROM cache";
         statements[kDeleteRun] = "DELETE FROM runs WHERE id = ?1";
         statements[kDeleteResult] = "DELETE FROM results WHERE run_id = ?1 AND item_key = ?2";  // its results go with it (ON DELETE CASCADE)
+        statements[kPutBatch] =
+            "INSERT OR REPLACE INTO batches (run_id, part, file, lines, base_url, input_file_id, batch_id, status,"
+            " output_file_id, error_file_id, updated_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)";
+        statements[kBatches] =
+            "SELECT run_id, part, file, lines, base_url, input_file_id, batch_id, status, output_file_id, error_file_id"
+            " FROM batches WHERE run_id = ?1 ORDER BY part";
+        if (read_only && !TableExists(m_db, "batches")) statements[kPutBatch].clear(), statements[kBatches].clear();
         // An older store opened read-only lacks columns the insert names: never prepared,
         // as nothing is written through a read-only opening anyway.
         if (read_only && m_result_select != kResultColumns) statements[kInsertResult].clear();
@@ -636,6 +690,40 @@ int ExperimentStore::DeleteResults(const std::string& run_id, const std::vector<
 }
 
 // ---- cache --------------------------------------------------------------------------
+
+void ExperimentStore::PutBatch(const BatchRecord& b) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    Use use(Prepared(kPutBatch).Get());
+    use.Text(1, b.run_id).Int(2, b.part).Text(3, b.file).Int(4, b.lines).Text(5, b.base_url);
+    use.Text(6, b.input_file_id).Text(7, b.batch_id).Text(8, b.status).Text(9, b.output_file_id);
+    use.Text(10, b.error_file_id).Text(11, UtcTimestamp());
+    if (use.Step() != SQLITE_DONE) Fail("cannot store batch " + std::to_string(b.part) + " of run " + b.run_id);
+}
+
+std::vector<BatchRecord> ExperimentStore::Batches(const std::string& run_id) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    std::vector<BatchRecord> batches;
+    if (!m_statements[kBatches]) return batches;
+    Use use(Prepared(kBatches).Get());
+    use.Text(1, run_id);
+    int rc;
+    while ((rc = use.Step()) == SQLITE_ROW) {
+        BatchRecord b;
+        b.run_id = use.ColumnText(0);
+        b.part = static_cast<int>(use.ColumnInt(1));
+        b.file = use.ColumnText(2);
+        b.lines = static_cast<int>(use.ColumnInt(3));
+        b.base_url = use.ColumnText(4);
+        b.input_file_id = use.ColumnText(5);
+        b.batch_id = use.ColumnText(6);
+        b.status = use.ColumnText(7);
+        b.output_file_id = use.ColumnText(8);
+        b.error_file_id = use.ColumnText(9);
+        batches.push_back(std::move(b));
+    }
+    if (rc != SQLITE_DONE) Fail("cannot read the batches of run " + run_id);
+    return batches;
+}
 
 std::optional<std::string> ExperimentStore::FindCached(std::uint64_t key) {
     std::lock_guard<std::mutex> lock(m_mutex);

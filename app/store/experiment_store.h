@@ -36,6 +36,9 @@ std::string ResolveStorePath(const std::string& cli_path);
 inline constexpr const char* kRunRunning = "running";
 inline constexpr const char* kRunFinished = "finished";
 inline constexpr const char* kRunCancelled = "cancelled";
+// A run planned as batch files (app/batch/): written out, handed to a batch API.
+inline constexpr const char* kRunExported = "exported";
+inline constexpr const char* kRunSubmitted = "submitted";
 
 // One sweep, with everything needed to replay it.
 struct RunRecord {
@@ -101,6 +104,21 @@ struct ResultRecord {
     std::string input_hash;
 };
 
+// One batch file of a run (`gpm batch export` writes them, `gpm batch submit` hands
+// them to a Files + Batches API): the ids that API gave, as it last said them.
+struct BatchRecord {
+    std::string run_id;
+    int part = 0;           // the file's index, 0-based
+    std::string file;       // the requests file as written
+    int lines = 0;
+    std::string base_url;   // where it was submitted ("" until then)
+    std::string input_file_id;
+    std::string batch_id;
+    std::string status;     // the API's: validating, in_progress, completed, ...
+    std::string output_file_id;
+    std::string error_file_id;
+};
+
 class ExperimentStore {
 public:
     // Opens or creates the database (and its folder). Throws StoreError naming the
@@ -140,6 +158,10 @@ public:
     // Removes these items' results from the run, in one transaction (a resume whose
     // tasks changed or went). Returns how many were removed.
     int DeleteResults(const std::string& run_id, const std::vector<std::string>& item_keys);
+
+    // ---- batch files of a run, by part
+    void PutBatch(const BatchRecord& batch);  // inserts or replaces (run_id, part)
+    std::vector<BatchRecord> Batches(const std::string& run_id);  // by part; none in a store older than schema 4
 
     // ---- completion cache: key → JSON array of completions
     std::optional<std::string> FindCached(std::uint64_t key);

@@ -311,7 +311,7 @@ int UserVersion(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("store: schema 1 and 2 stores are read read-only as they are, and upgraded to 3 when opened for writing") {
+TEST_CASE("store: schema 1 and 2 stores are read read-only as they are, and upgraded to 4 when opened for writing") {
     TempDir dir;
     const struct {
         const char* name;
@@ -324,6 +324,11 @@ TEST_CASE("store: schema 1 and 2 stores are read read-only as they are, and upgr
          "ALTER TABLE results ADD COLUMN truncated INTEGER NOT NULL DEFAULT 0;"
          "ALTER TABLE results ADD COLUMN tokens TEXT NOT NULL DEFAULT '';"},
         {"schema 2 with input_hash", 2, "ALTER TABLE results ADD COLUMN input_hash TEXT NOT NULL DEFAULT '';"},
+        {"schema 3", 3,
+         "ALTER TABLE results ADD COLUMN error_kind TEXT NOT NULL DEFAULT '';"
+         "ALTER TABLE results ADD COLUMN truncated INTEGER NOT NULL DEFAULT 0;"
+         "ALTER TABLE results ADD COLUMN tokens TEXT NOT NULL DEFAULT '';"
+         "ALTER TABLE results ADD COLUMN input_hash TEXT NOT NULL DEFAULT '';"},
     };
     int n = 0;
     for (const auto& c : cases) {
@@ -350,8 +355,20 @@ TEST_CASE("store: schema 1 and 2 stores are read read-only as they are, and upgr
             r.tokens = R"([["1",-0.5,[]]])";
             r.input_hash = "abc";
             CHECK(store.InsertResult(r));
+            // Schema 4: the runs table was built anew with its rows (and their results
+            // stayed), it takes the batch statuses, and the batches table is there.
+            CHECK(store.FindRun("old-run")->status == kRunFinished);
+            store.SetRunStatus("old-run", kRunExported);
+            CHECK(store.FindRun("old-run")->status == kRunExported);
+            BatchRecord batch;
+            batch.run_id = "old-run";
+            batch.file = "requests.jsonl";
+            batch.lines = 1;
+            store.PutBatch(batch);
+            REQUIRE(store.Batches("old-run").size() == 1);
+            CHECK(store.Batches("old-run")[0].file == "requests.jsonl");
         }
-        CHECK(UserVersion(path) == 3);
+        CHECK(UserVersion(path) == 4);
         ExperimentStore again(path, ExperimentStore::ReadOnly{});
         const auto results = again.Results("old-run");
         REQUIRE(results.size() == 2);
