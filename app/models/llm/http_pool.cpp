@@ -274,7 +274,8 @@ void HttpPool::TransferOnce(Slot& slot, const HttpRequest& request, std::uint64_
     // the size limit then counts the bytes on the wire.
     headers = curl_slist_append(headers, "Accept: application/json");
     headers = curl_slist_append(headers, "Expect:");  // no 100-continue round trip for large prompts
-    if (request.post) headers = curl_slist_append(headers, "Content-Type: application/json");
+    if (request.post) headers = curl_slist_append(headers, ("Content-Type: " + request.content_type).c_str());
+    for (const std::string& header : request.headers) headers = curl_slist_append(headers, header.c_str());
     if (!request.bearer_token.empty())
         headers = curl_slist_append(headers, ("Authorization: Bearer " + request.bearer_token).c_str());
 

@@ -21,9 +21,11 @@ namespace gpm::llm {
 using Clock = std::chrono::steady_clock;
 
 struct HttpRequest {
-    bool post = true;  // POST `body` as JSON, else GET
+    bool post = true;  // POST `body` (as `content_type`), else GET
     std::string url;
     std::string body;
+    std::string content_type = "application/json";  // e.g. multipart/form-data; boundary=... for a file upload
+    std::vector<std::string> headers;                // more "Name: value" lines
     std::string bearer_token;  // empty: no Authorization header
     double timeout_s = 120;
 };

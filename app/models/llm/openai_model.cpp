@@ -107,11 +107,7 @@ ErrorKind KindOfFailure(const HttpResponse& r, bool cancelled) {
         case TransferStatus::TimedOut: return ErrorKind::Timeout;
         case TransferStatus::TooLarge: return ErrorKind::Answer;
         case TransferStatus::Failed: return ErrorKind::Other;
-        case TransferStatus::Answered:
-            if (r.http_status == 429) return ErrorKind::RateLimited;
-            if (r.http_status >= 500 && llm::FindRequestProblem(r.body) == llm::RequestProblem::None)
-                return ErrorKind::Server;
-            return ErrorKind::Request;
+        case TransferStatus::Answered: return llm::KindOfHttpError(r.http_status, r.body);
     }
     return ErrorKind::Other;
 }
@@ -317,6 +313,34 @@ std::string OpenAiModel::RequestBody(const CompletionRequest& request) const {
         .dump(-1, ' ', false, json::error_handler_t::replace);  // a prompt with invalid UTF-8 gets U+FFFD
 }
 
+CompletionRequest OpenAiModel::SampleRequest(const CompletionRequest& request, std::size_t done) {
+    CompletionRequest one = request;
+    one.seed = request.seed + done;
+    one.samples = done == 0 ? std::max(1, request.samples) : 1;
+    return one;
+}
+
+std::vector<CompletionRequest> OpenAiModel::PlannedRequests(const CompletionRequest& request) const {
+    const std::size_t samples = static_cast<std::size_t>(std::max(1, request.samples));
+    std::vector<CompletionRequest> planned;
+    // The first request asks for every sample where the server takes n.
+    for (std::size_t done = 0; done < samples; done += AcceptsSamplesPerRequest(Kind()) && done == 0 ? samples : 1)
+        planned.push_back(SampleRequest(request, done));
+    return planned;
+}
+
+llm::ParsedAnswer OpenAiModel::ReadAnswer(std::string_view body, const CompletionRequest& request) const {
+    llm::ParsedAnswer answer = llm::ParseAnswer(body, m_config.endpoint);
+    answer.error = llm::Redact(answer.error, ApiKey());
+    if (!answer.error.empty() && (answer.native_llamacpp || !m_base.ends_with("/v1")))
+        answer.error += "; the base URL " + m_base + " has no /v1, so the server's own endpoint answered: use " +
+                        m_base + "/v1";
+    // Servers may take fewer stop strings than asked (OpenAI: 4).
+    for (Completion& c : answer.choices)
+        if (ApplyStopStrings(c.text, request.stop)) c.finish_reason = "stop";
+    return answer;
+}
+
 std::vector<Completion> OpenAiModel::Complete(const CompletionRequest& request) {
     const std::uint64_t generation = m_pool->Generation();
     const std::string key = ApiKey();
@@ -329,9 +353,7 @@ std::vector<Completion> OpenAiModel::Complete(const CompletionRequest& request) 
     // One request for every sample where the server takes n; then (or else) one request
     // per missing sample, sample k with seed + k so that samples differ reproducibly.
     while (out.size() < samples) {
-        CompletionRequest one = request;
-        one.seed = request.seed + out.size();
-        one.samples = out.empty() ? static_cast<int>(samples) : 1;
+        const CompletionRequest one = SampleRequest(request, out.size());
         std::string body = RequestBody(one);
         // Each request has its own deadline: samples sent one by one each get the whole of it.
         const CallResult call = Call(true, url, body, key, m_config.max_retries, generation,
@@ -343,12 +365,9 @@ std::vector<Completion> OpenAiModel::Complete(const CompletionRequest& request) 
             error = Describe(call, url, key, generation);
             kind = KindOfFailure(call.response, call.cancelled);
         } else {
-            answer = llm::ParseAnswer(call.response.body, m_config.endpoint);
-            error = llm::Redact(answer.error, key);
+            answer = ReadAnswer(call.response.body, request);
+            error = answer.error;
             kind = ErrorKind::Answer;
-            if (!error.empty() && (answer.native_llamacpp || !m_base.ends_with("/v1")))
-                error += "; the base URL " + m_base + " has no /v1, so the server's own endpoint answered: use " +
-                         m_base + "/v1";
         }
         if (!error.empty()) {
             while (out.size() < samples) out.push_back(Failure(error, kind));
@@ -357,8 +376,6 @@ std::vector<Completion> OpenAiModel::Complete(const CompletionRequest& request) 
         for (Completion& c : answer.choices) {
             if (out.size() == samples) break;
             c.latency_ms = call.response.elapsed_ms;
-            // Servers may take fewer stop strings than asked (OpenAI: 4).
-            if (ApplyStopStrings(c.text, request.stop)) c.finish_reason = "stop";
             out.push_back(std::move(c));
         }
     }

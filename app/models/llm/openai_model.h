@@ -129,6 +129,15 @@ public:
     const std::string& RootUrl() const { return m_root; }
     // The body Complete() sends for `request` (first request, all samples if the server takes n).
     std::string RequestBody(const CompletionRequest& request) const;
+    // The request Complete() sends when `done` of request.samples answers are in: sample
+    // `done` on with seed + done, all the rest where the server takes n, else one.
+    static CompletionRequest SampleRequest(const CompletionRequest& request, std::size_t done);
+    // The requests Complete() sends when every answer holds all the choices it asked
+    // for: one where the server takes n, else one per sample (a batch file's lines).
+    std::vector<CompletionRequest> PlannedRequests(const CompletionRequest& request) const;
+    // A 2xx answer to `request` as Complete() reads it: the choices in index order with
+    // the stop strings applied, or the error (key redacted, the /v1 hint) in `error`.
+    llm::ParsedAnswer ReadAnswer(std::string_view body, const CompletionRequest& request) const;
 
 private:
     struct CallResult {

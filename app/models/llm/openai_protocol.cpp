@@ -363,6 +363,12 @@ std::optional<ContextOverflow> FindContextOverflow(std::string_view body) {
     return overflow;
 }
 
+ErrorKind KindOfHttpError(long http_status, std::string_view body) {
+    if (http_status == 429) return ErrorKind::RateLimited;
+    if (http_status >= 500 && FindRequestProblem(body) == RequestProblem::None) return ErrorKind::Server;
+    return ErrorKind::Request;
+}
+
 RequestProblem FindRequestProblem(std::string_view body) {
     if (FindContextOverflow(body)) return RequestProblem::Context;
     const std::string message = Lower(ServerMessage(body));

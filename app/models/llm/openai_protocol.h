@@ -95,6 +95,9 @@ enum class RequestProblem {
     Invalid,      // error.type "invalid_request_error" with none of the above
 };
 RequestProblem FindRequestProblem(std::string_view body);
+// The kind of failure an answer with a non-2xx HTTP status is: rate limited (429), a
+// server failure (5xx that is not a known request error), else a request error.
+ErrorKind KindOfHttpError(long http_status, std::string_view body);
 
 // data[].id of GET /models.
 std::vector<std::string> ParseModelList(const nlohmann::json& answer);
