@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli/command_batch.h"
 #include "app/cli/command_eval_arc.h"
 #include "app/cli/command_eval_clicker.h"
 #include "app/cli/command_eval_complete.h"
@@ -34,11 +35,17 @@ int RunCli(int argc, char** argv) {
     cli.eval = app.add_subcommand("eval", "Run a benchmark sweep");
     AddVersionFlag(cli.eval);
     cli.eval->require_subcommand(1);
+    cli.batch = app.add_subcommand("batch", "Sweeps beyond one machine: OpenAI batch files out and in");
+    AddVersionFlag(cli.batch);
+    cli.batch->require_subcommand(1);
+    cli.batch_export = cli.batch->add_subcommand("export", "Plan a run and write its requests as OpenAI batch files");
+    cli.batch_export->require_subcommand(1);
     AddEvalArcCommands(cli);
     AddEvalCompleteCommands(cli);
     AddEvalPcfgCommands(cli);
     AddEvalImproveCommands(cli);
     AddEvalClickerCommands(cli);
+    AddBatchCommands(cli);
     AddRunsCommands(cli);
     AddTokenizeCommands(cli);
 

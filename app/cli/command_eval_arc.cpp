@@ -18,6 +18,7 @@
 #include <type_traits>
 
 #include "app/store/atomic_file.h"
+#include "app/cli/command_batch.h"
 #include "app/cli/exit_codes.h"
 #include "app/cli/interrupt.h"
 #include "app/cli/open_store.h"
@@ -435,9 +436,60 @@ int RunEvalArc(const EvalArcOptions& o) {
     return RunPlannedSweep(o, *store, sweep, DefaultOut(o), nullptr);
 }
 
-void AddEvalArcCommands(CliRegistry& cli) {
-    auto o = std::make_shared<EvalArcOptions>();
-    CLI::App* cmd = cli.eval->add_subcommand("arc", "Evaluate a model on ARC tasks");
+namespace {
+
+// `gpm batch export arc`: the run planned as `gpm eval arc` would plan it (a new one,
+// or --resume RUN for its pending items), then its request lines (app/cli/command_batch.h).
+int RunBatchExportArc(const EvalArcOptions& o) {
+    const char* command = "gpm batch export arc";
+    OpenedStore opened = OpenStore(o.store, StoreUse::Create, command);
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore& store = *opened.store;
+    const auto bad = [&](const std::string& message) {
+        std::fprintf(stderr, "%s: %s\n", command, message.c_str());
+        return kExitBadInput;
+    };
+    if (o.out.empty()) return bad("--out: give the requests file to write");
+    if (!o.alphabets.empty()) return bad("--alphabets makes one run per alphabet; export one --alphabet at a time");
+    if (o.context > 0 || o.context_from_server)
+        return bad("--context is not taken by batch files: prompts over the context fail in the batch instead");
+    if (const std::string conflict = OutputConflict("--out", o.out, ArcReadPaths(o, o.arc_dir, store)); !conflict.empty())
+        return bad(conflict);
+    std::string run_id;
+    try {
+        if (!o.resume.empty()) {
+            ArcSweep sweep = ReopenArcSweep(store, o.resume);
+            if (const std::string conflict = ResumeConflict(o, sweep); !conflict.empty())
+                return bad("--resume " + sweep.run.id + ": " + conflict + "; leave it out or start a new run");
+            run_id = sweep.run.id;
+        } else {
+            ArcSweepSpec spec = SpecFromOptions(o, o.alphabet, "--alphabet");
+            if (IsBuiltinModel(spec.model))
+                return bad("--model " + spec.model.name + " is a built-in: batch files are for server models (openai:MODEL)");
+            if (const std::string unreachable = ResolveServerKind(spec.model, command); !unreachable.empty())
+                return bad("--server auto could not ask the server (" + unreachable +
+                           "); say which kind will answer the batch: --server openai|vllm|llamacpp|ollama");
+            NoteConstraintSupport(spec);
+            if (!spec.constraint_warning.empty())
+                std::fprintf(stderr, "%s: warning: --constrain: %s\n", command, spec.constraint_warning.c_str());
+            run_id = CreateArcSweep(store, spec).run.id;
+        }
+    } catch (const InputError& e) {
+        return bad(e.what());
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "%s: %s\n", command, e.what());
+        return kExitFailure;
+    }
+    BatchExportOptions options;
+    options.command = command;
+    options.out = o.out;
+    options.cache = o.no_cache ? CachePolicy::Off : CachePolicy::Auto;
+    options.new_run = o.resume.empty();
+    return RunBatchExport(store, run_id, options);
+}
+
+// The options of `gpm eval arc`, also those of `gpm batch export arc`.
+void AddEvalArcOptions(CLI::App* cmd, const std::shared_ptr<EvalArcOptions>& o) {
     AddVersionFlag(cmd);
     AddArcDirOption(cmd, o->arc_dir);
     AddSplitOption(cmd, o->split)->capture_default_str();
@@ -496,9 +548,26 @@ void AddEvalArcCommands(CliRegistry& cli) {
         ->check(CLI::ExistingFile);
     AddStoreOption(cmd, o->store);
     AddQuietFlag(cmd, o->quiet);
+}
+
+}  // namespace
+
+void AddEvalArcCommands(CliRegistry& cli) {
+    auto o = std::make_shared<EvalArcOptions>();
+    CLI::App* cmd = cli.eval->add_subcommand("arc", "Evaluate a model on ARC tasks");
+    AddEvalArcOptions(cmd, o);
     cli.OnRun(cmd, [o, cmd] {
         o->given = GivenOptions(*cmd);
         return RunEvalArc(*o);
+    });
+    if (!cli.batch_export) return;
+    auto b = std::make_shared<EvalArcOptions>();
+    CLI::App* batch = cli.batch_export->add_subcommand(
+        "arc", "Write an ARC run's requests as OpenAI batch files (the options of gpm eval arc; --out is the file)");
+    AddEvalArcOptions(batch, b);
+    cli.OnRun(batch, [b, batch] {
+        b->given = GivenOptions(*batch);
+        return RunBatchExportArc(*b);
     });
 }
 

@@ -18,7 +18,9 @@
 #include "app/cli/exit_codes.h"
 #include "app/cli/interrupt.h"
 #include "app/cli/listed_models.h"
+#include "app/cli/command_batch.h"
 #include "app/cli/open_store.h"
+#include "app/cli/output_guard.h"
 #include "app/cli/options.h"
 #include "app/cli/progress_line.h"
 #include "app/cli/sweep_report.h"
@@ -432,13 +434,64 @@ int RunEvalPcfg(const PcfgCliOptions& o) {
     }
 }
 
-}  // namespace
+// `gpm batch export pcfg`: one model's run planned as `gpm eval pcfg` plans it (or
+// --resume RUN for its pending tasks), then its request lines (app/cli/command_batch.h).
+int RunBatchExportPcfg(const PcfgCliOptions& o, const std::string& out, bool no_cache) {
+    const char* command = "gpm batch export pcfg";
+    OpenedStore opened = OpenStore(o.store, StoreUse::Create, command);
+    if (!opened.store) return opened.exit_code;
+    ExperimentStore& store = *opened.store;
+    const auto bad = [&](const std::string& message) {
+        std::fprintf(stderr, "%s: %s\n", command, message.c_str());
+        return kExitBadInput;
+    };
+    if (out.empty()) return bad("--out: give the requests file to write");
+    if (const std::string conflict = OutputConflict("--out", out, {.store = store.Path(), .files = {o.alphabet}});
+        !conflict.empty())
+        return bad(conflict);
+    std::string run_id;
+    try {
+        if (!o.resume.empty()) {
+            const std::optional<RunRecord> record = store.FindRun(o.resume, "pcfg");
+            if (!record) throw InputError("--resume: no PCFG run \"" + o.resume + "\" in " + store.Path());
+            const PcfgRun run = ReopenPcfgRun(*record);
+            if (const std::string conflict = ResumeConflict(o, run); !conflict.empty())
+                throw InputError("--resume " + record->id + ": " + conflict + "; leave it out or start a new run");
+            run_id = record->id;
+        } else {
+            const PcfgPlan plan = MakePlan(o);
+            std::vector<ModelSpec> models = ListedModelSpecs(o.models, o.base_url, o.endpoint, o.api_key_env, o.server);
+            if (models.size() != 1) throw InputError("--model: a batch export is one model's run; give one model");
+            ModelSpec& model = models.front();
+            if (IsBuiltinModel(model))
+                throw InputError("--model " + model.name + " is a built-in: batch files are for server models (openai:MODEL)");
+            if (const std::string unreachable = ResolveServerKind(model, command); !unreachable.empty())
+                throw InputError("--server auto could not ask the server (" + unreachable +
+                                 "); say which kind will answer the batch: --server openai|vllm|llamacpp|ollama");
+            PcfgRunSpec spec;
+            spec.model = model;
+            spec.alphabets = plan.specs;
+            spec.grid = plan.sweep;
+            spec.params.temperature = o.temperature;
+            spec.params.seed = o.seed;
+            run_id = CreatePcfgRun(store, spec).run.id;
+        }
+    } catch (const InputError& e) {
+        return bad(e.what());
+    } catch (const StoreError& e) {
+        std::fprintf(stderr, "%s: %s\n", command, e.what());
+        return kExitFailure;
+    }
+    BatchExportOptions options;
+    options.command = command;
+    options.out = out;
+    options.cache = no_cache ? CachePolicy::Off : CachePolicy::Auto;
+    options.new_run = o.resume.empty();
+    return RunBatchExport(store, run_id, options);
+}
 
-// ---- AddEvalPcfgCommands ---------------------------------------------------------
-
-void AddEvalPcfgCommands(CliRegistry& cli) {
-    auto o = std::make_shared<PcfgCliOptions>();
-    CLI::App* cmd = cli.eval->add_subcommand("pcfg", "PCFG sequence transformation: the k x w table of solve rates");
+// The options of `gpm eval pcfg`, also those of `gpm batch export pcfg`.
+void AddEvalPcfgOptions(CLI::App* cmd, const std::shared_ptr<PcfgCliOptions>& o) {
     cmd->add_option("--k", o->ks, "Input lengths, comma-separated (table rows)")->capture_default_str();
     cmd->add_option("--w", o->ws, "Operations per program, comma-separated (table columns; cells need w < k)")
         ->capture_default_str();
@@ -462,9 +515,30 @@ void AddEvalPcfgCommands(CliRegistry& cli) {
                     "the options that made it may be repeated");
     AddNoCacheFlag(cmd, o->no_cache);
     AddQuietFlag(cmd, o->quiet);
+}
+
+}  // namespace
+
+// ---- AddEvalPcfgCommands ---------------------------------------------------------
+
+void AddEvalPcfgCommands(CliRegistry& cli) {
+    auto o = std::make_shared<PcfgCliOptions>();
+    CLI::App* cmd = cli.eval->add_subcommand("pcfg", "PCFG sequence transformation: the k x w table of solve rates");
+    AddEvalPcfgOptions(cmd, o);
     cli.OnRun(cmd, [o, cmd] {
         o->given = GivenOptions(*cmd);
         return RunEvalPcfg(*o);
+    });
+    if (!cli.batch_export) return;
+    auto b = std::make_shared<PcfgCliOptions>();
+    auto out = std::make_shared<std::string>();
+    CLI::App* batch = cli.batch_export->add_subcommand(
+        "pcfg", "Write a PCFG run's requests as OpenAI batch files (the options of gpm eval pcfg; --out is the file)");
+    AddEvalPcfgOptions(batch, b);
+    batch->add_option("--out", *out, "The requests file (JSONL); larger runs are split into FILE-1.jsonl, ...");
+    cli.OnRun(batch, [b, batch, out] {
+        b->given = GivenOptions(*batch);
+        return RunBatchExportPcfg(*b, *out, b->no_cache);
     });
 }
 

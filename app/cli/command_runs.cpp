@@ -97,6 +97,9 @@ struct FamilyCells {
 };
 FamilyCells FamilyColumns(const RunRecord& run, const RunStats& stats) {
     if (run.family == kImproveFamily) return {"-", "  " + ImproveRunListNote(run)};
+    // Batch runs (gpm batch): how far the import got.
+    if ((run.status == kRunExported || run.status == kRunSubmitted) && stats.done > 0)
+        return {std::to_string(stats.solved), " (partly imported)"};
     return {std::to_string(stats.solved), ""};
 }
 

@@ -17,6 +17,8 @@ struct CliRegistry {
 
     CLI::App& root;            // `gpm`
     CLI::App* eval = nullptr;  // `gpm eval`: made by cli.cpp where it stands in the help
+    CLI::App* batch = nullptr;         // `gpm batch` (app/cli/command_batch.h)
+    CLI::App* batch_export = nullptr;  // `gpm batch export`: the eval families add theirs
     std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
 
     void OnRun(CLI::App* command, std::function<int()> run) { runners.emplace_back(command, std::move(run)); }

@@ -44,6 +44,13 @@ std::string ArcTaskHash(const ArcTask& task) {
     return HashHex(StableHash64(content.dump()));
 }
 
+ArcPromptSettings ArcSweepSettings(const ArcSweepSpec& spec) {
+    ArcPromptSettings settings;
+    settings.format = spec.format;
+    settings.alphabet = spec.alphabet;
+    return settings;
+}
+
 // ---- the run record -----------------------------------------------------------------
 
 namespace {
@@ -51,12 +58,7 @@ namespace {
 using nlohmann::json;
 
 
-ArcPromptSettings SettingsOf(const ArcSweepSpec& spec) {
-    ArcPromptSettings settings;
-    settings.format = spec.format;
-    settings.alphabet = spec.alphabet;
-    return settings;
-}
+ArcPromptSettings SettingsOf(const ArcSweepSpec& spec) { return ArcSweepSettings(spec); }
 
 RunRecord RunRecordOf(const ArcSweepSpec& spec, const std::string& source_path, int items) {
     RunRecord run;

@@ -111,6 +111,9 @@ ArcSweepOutcome RunArcSweep(ArcSweep& sweep, Model& model, ExperimentStore& stor
 // The summary of what the store holds for the sweep's run, without running anything.
 ArcSweepOutcome SummarizeArcSweep(const ArcSweep& sweep, const std::vector<ResultRecord>& results);
 
+// The prompt settings of the spec (format and alphabet), as its items are run with.
+ArcPromptSettings ArcSweepSettings(const ArcSweepSpec& spec);
+
 // One item: BuildArcRequest with the spec's parameters, the model call (an exception
 // becomes the item's error), decoding and scoring; as it will be stored.
 ResultRecord RunArcItem(const ArcTask& task, int test_index, const ArcPromptSettings& settings,

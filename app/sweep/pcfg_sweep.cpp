@@ -286,6 +286,10 @@ ResultRecord RunPcfgItem(const PcfgRun& run, size_t alphabet, size_t task_index,
     return record;
 }
 
+std::string PcfgRunItemKey(const PcfgRun& run, size_t alphabet, size_t task) {
+    return PcfgItemKey(IdOf(run, alphabet, run.tasks[task]));
+}
+
 // ---- the sweep ----------------------------------------------------------------------
 
 std::string RunPcfgRun(PcfgRun& run, Model& model, ExperimentStore* store, const SweepControl& control,

@@ -87,6 +87,9 @@ struct PcfgItemId {
 std::string PcfgItemKey(const PcfgItemId& id);
 std::optional<PcfgItemId> ParsePcfgItemKey(const std::string& key);
 
+// The item key of task `task` under alphabet `alphabet` of the run.
+std::string PcfgRunItemKey(const PcfgRun& run, size_t alphabet, size_t task);
+
 // One task under one alphabet, as it will be stored.
 ResultRecord RunPcfgItem(const PcfgRun& run, size_t alphabet, size_t task, Model& model);
 

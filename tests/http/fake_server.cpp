@@ -94,6 +94,8 @@ FakeOpenAiServer::FakeOpenAiServer(ServerShape shape, int port) : m_shape(shape)
         r.set_content(json{{"tokens", tokens}, {"count", tokens.size()}}.dump(), "application/json");
     });
 
+    AddBatchApi();
+
     if (port > 0) {
         if (!m_server.bind_to_port("127.0.0.1", port)) throw std::runtime_error("FakeOpenAiServer: cannot bind the port");
         m_port = port;
@@ -210,7 +212,11 @@ void FakeOpenAiServer::HandleCompletion(const httplib::Request& request, httplib
     for (int seen = m_max_in_flight.load(); now > seen && !m_max_in_flight.compare_exchange_weak(seen, now);) {
     }
     Record(request);
-    const int call = m_calls++;
+    AnswerCompletion(m_calls++, request, response, chat);
+    --m_in_flight;
+}
+
+void FakeOpenAiServer::AnswerCompletion(int call, const httplib::Request& request, httplib::Response& response, bool chat) {
     Behaviour behaviour;
     {
         std::lock_guard lock(m_mutex);
@@ -231,7 +237,182 @@ void FakeOpenAiServer::HandleCompletion(const httplib::Request& request, httplib
         response.status = 200;
         response.set_content(NormalAnswer(body, chat, m_shape).dump(), "application/json");
     }
-    --m_in_flight;
+}
+
+// ---- the Files and Batches API ------------------------------------------------------
+
+void FakeOpenAiServer::SetBatchFault(BatchFault fault, int count) {
+    std::lock_guard lock(m_mutex);
+    m_batch_fault = fault;
+    m_batch_fault_count = count;
+}
+
+std::string FakeOpenAiServer::FileContent(const std::string& file_id) const {
+    std::lock_guard lock(m_mutex);
+    const auto found = m_files.find(file_id);
+    return found == m_files.end() ? std::string() : found->second;
+}
+
+void FakeOpenAiServer::FinishBatch(const std::string& batch_id, double answered_share, const std::string& never_ran) {
+    std::string input, endpoint;
+    {
+        std::lock_guard lock(m_mutex);
+        const json& object = m_batches.at(batch_id).object;
+        input = m_files.at(object.at("input_file_id").get<std::string>());
+        endpoint = object.at("endpoint").get<std::string>();
+    }
+    std::vector<std::string> lines;
+    for (size_t at = 0; at < input.size();) {
+        size_t end = input.find('\n', at);
+        if (end == std::string::npos) end = input.size();
+        if (end > at) lines.push_back(input.substr(at, end - at));
+        at = end + 1;
+    }
+    const size_t answered = static_cast<size_t>(static_cast<double>(lines.size()) * answered_share);
+    std::string output, errors;
+    int completed = 0, failed = 0;
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const json line = json::parse(lines[i]);
+        const std::string id = "batch_req_" + std::to_string(i);
+        if (i >= answered) {
+            if (never_ran.empty()) continue;
+            errors += json{{"id", id}, {"custom_id", line.at("custom_id")}, {"response", nullptr},
+                           {"error", {{"code", never_ran}, {"message", "This request was not executed."}}}}
+                          .dump() + "\n";
+            ++failed;
+            continue;
+        }
+        httplib::Request q;
+        q.method = "POST";
+        q.path = line.at("url").get<std::string>();
+        q.body = line.at("body").dump();
+        httplib::Response r;
+        AnswerCompletion(-1, q, r, endpoint == "/v1/chat/completions");
+        json body = json::parse(r.body, nullptr, false);
+        if (body.is_discarded()) body = r.body;
+        const std::string text = json{{"id", id}, {"custom_id", line.at("custom_id")},
+                                      {"response", {{"status_code", r.status}, {"request_id", "req_" + std::to_string(i)}, {"body", body}}},
+                                      {"error", nullptr}}
+                                     .dump() + "\n";
+        if (r.status >= 200 && r.status < 300) {
+            output += text;
+            ++completed;
+        } else {
+            errors += text;
+            ++failed;
+        }
+    }
+    std::lock_guard lock(m_mutex);
+    json& object = m_batches.at(batch_id).object;
+    const std::string output_id = "file-out-" + std::to_string(++m_next_id);
+    m_files[output_id] = output;
+    object["output_file_id"] = output_id;
+    if (!errors.empty()) {
+        const std::string error_id = "file-err-" + std::to_string(++m_next_id);
+        m_files[error_id] = errors;
+        object["error_file_id"] = error_id;
+    }
+    object["request_counts"] = {{"total", lines.size()}, {"completed", completed}, {"failed", failed}};
+}
+
+void FakeOpenAiServer::AddBatchApi() {
+    m_server.Post("/v1/files", [this](const httplib::Request& q, httplib::Response& r) {
+        Record(q);
+        if (!q.has_file("file") || !q.has_file("purpose") || q.get_file_value("purpose").content != "batch") {
+            r.status = 400;
+            r.set_content(R"({"error":{"message":"expected multipart fields purpose=batch and file","type":"invalid_request_error"}})",
+                          "application/json");
+            return;
+        }
+        const auto file = q.get_file_value("file");
+        std::lock_guard lock(m_mutex);
+        const std::string id = "file-" + std::to_string(++m_next_id);
+        m_files[id] = file.content;
+        r.set_content(json{{"id", id}, {"object", "file"}, {"bytes", file.content.size()}, {"created_at", 1797495094},
+                           {"filename", file.filename}, {"purpose", "batch"}}
+                          .dump(),
+                      "application/json");
+    });
+    m_server.Get(R"(/v1/files/([^/]+)/content)", [this](const httplib::Request& q, httplib::Response& r) {
+        Record(q);
+        std::lock_guard lock(m_mutex);
+        const auto found = m_files.find(q.matches[1].str());
+        if (found == m_files.end()) return NotFound(r);
+        r.set_content(found->second, "application/octet-stream");
+    });
+    m_server.Post("/v1/batches", [this](const httplib::Request& q, httplib::Response& r) {
+        Record(q);
+        const json body = json::parse(q.body, nullptr, false);
+        std::lock_guard lock(m_mutex);
+        if (!body.is_object() || !body.contains("input_file_id") || !m_files.count(body.value("input_file_id", "")) ||
+            body.value("completion_window", "") != "24h" || !body.contains("endpoint")) {
+            r.status = 400;
+            r.set_content(R"({"error":{"message":"bad batch request","type":"invalid_request_error"}})", "application/json");
+            return;
+        }
+        const std::string id = "batch_" + std::to_string(++m_next_id);
+        FakeBatch batch;
+        batch.object = {{"id", id}, {"object", "batch"}, {"endpoint", body.at("endpoint")}, {"errors", nullptr},
+                        {"input_file_id", body.at("input_file_id")}, {"completion_window", "24h"},
+                        {"status", "validating"}, {"output_file_id", nullptr}, {"error_file_id", nullptr},
+                        {"created_at", 1797495094},
+                        {"request_counts", {{"total", 0}, {"completed", 0}, {"failed", 0}}}};
+        m_batches[id] = batch;
+        r.set_content(batch.object.dump(), "application/json");
+    });
+    m_server.Get(R"(/v1/batches/([^/]+))", [this](const httplib::Request& q, httplib::Response& r) {
+        Record(q);
+        ++m_batch_polls;
+        const std::string id = q.matches[1].str();
+        std::string finish;  // what the batch does on this poll
+        {
+            std::lock_guard lock(m_mutex);
+            const auto found = m_batches.find(id);
+            if (found == m_batches.end()) return NotFound(r);
+            FakeBatch& batch = found->second;
+            if (m_batch_fault == BatchFault::RateLimitedPolls && batch.refused_polls < m_batch_fault_count) {
+                ++batch.refused_polls;
+                r.status = 429;
+                r.set_header("Retry-After", "0");
+                r.set_content(R"({"error":{"message":"Rate limit reached","type":"rate_limit_error"}})", "application/json");
+                return;
+            }
+            std::string& status = batch.object["status"].get_ref<std::string&>();
+            if (status == "validating") {
+                if (m_batch_fault == BatchFault::Failed) {
+                    status = "failed";
+                    batch.object["errors"] = {{"object", "list"},
+                                              {"data", {{{"code", "invalid_json_line"}, {"message", "line 1 is not valid"}, {"line", 1}}}}};
+                } else {
+                    status = "in_progress";
+                }
+            } else if (status == "in_progress") {
+                status = m_batch_fault == BatchFault::Expired     ? "expired"
+                         : m_batch_fault == BatchFault::Cancelled ? "cancelled"
+                                                                  : "completed";
+                finish = status;
+            } else if (status == "cancelling") {
+                status = "cancelled";
+                finish = "cancelling";
+            }
+        }
+        if (finish == "completed") FinishBatch(id, 1.0, "");
+        else if (finish == "expired") FinishBatch(id, 0.5, "batch_expired");
+        else if (finish == "cancelled") FinishBatch(id, 0.5, "batch_cancelled");
+        else if (finish == "cancelling") FinishBatch(id, 0.0, "");
+        std::lock_guard lock(m_mutex);
+        r.set_content(m_batches.at(id).object.dump(), "application/json");
+    });
+    m_server.Post(R"(/v1/batches/([^/]+)/cancel)", [this](const httplib::Request& q, httplib::Response& r) {
+        Record(q);
+        std::lock_guard lock(m_mutex);
+        const auto found = m_batches.find(q.matches[1].str());
+        if (found == m_batches.end()) return NotFound(r);
+        json& object = found->second.object;
+        const std::string status = object.at("status").get<std::string>();
+        if (status == "validating" || status == "in_progress") object["status"] = "cancelling";
+        r.set_content(object.dump(), "application/json");
+    });
 }
 
 std::string JoinErrors(const std::vector<gpm::Completion>& completions) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -41,6 +42,22 @@ struct ReceivedRequest {
 //   Ollama    GET /api/version {"version": "0.12.6"}; /v1/models owned_by "library".
 enum class ServerShape { OpenAi, LlamaCpp, Vllm, Ollama };
 
+// The OpenAI Files and Batches API of the fake, as documented:
+//   POST /v1/files (multipart: purpose, file)  GET /v1/files/{id}/content
+//   POST /v1/batches {input_file_id, endpoint, completion_window}
+//   GET /v1/batches/{id}                       POST /v1/batches/{id}/cancel
+// A batch goes validating -> in_progress -> completed, one step per GET; when it
+// completes, every line is answered as the completion endpoint would answer it (the
+// behaviour, else the normal answer): 2xx into the output file, the rest (and lines
+// that never ran) into the error file. Faults:
+enum class BatchFault {
+    None,
+    Expired,    // in_progress -> expired: the first half answered, the rest batch_expired in the error file
+    Failed,     // validating -> failed, with errors.data and no files
+    Cancelled,  // in_progress -> cancelled on its own: the first half answered, the rest batch_cancelled
+    RateLimitedPolls,  // the first polls of each batch are answered 429 with Retry-After: 0
+};
+
 class FakeOpenAiServer {
 public:
     // call: 0-based count of completion requests so far. Fill `response`; leave it
@@ -63,6 +80,11 @@ public:
     // 0 (the default): /props is 404 and the entries say nothing.
     void SetContextLength(int tokens);
 
+    // The batch API's behaviour; `count` is how many polls RateLimitedPolls refuses.
+    void SetBatchFault(BatchFault fault, int count = 2);
+    int BatchPolls() const { return m_batch_polls.load(); }
+    std::string FileContent(const std::string& file_id) const;
+
     std::vector<ReceivedRequest> Received() const;
     ReceivedRequest LastCompletion() const;  // the last request to a completion endpoint
     int CompletionCalls() const { return m_calls.load(); }
@@ -81,6 +103,24 @@ public:
 private:
     void Record(const httplib::Request& request);
     void HandleCompletion(const httplib::Request& request, httplib::Response& response, bool chat);
+    // The completion answer without the bookkeeping of a request (the batch uses it).
+    void AnswerCompletion(int call, const httplib::Request& request, httplib::Response& response, bool chat);
+    void AddBatchApi();
+    // Answers lines [0, answered) of the batch's input into its output and error files,
+    // the rest into the error file with `never_ran` as their code ("" = leave them out).
+    void FinishBatch(const std::string& batch_id, double answered_share, const std::string& never_ran);
+
+    struct FakeBatch {
+        nlohmann::json object;  // as GET answers it
+        int steps = 0;
+        int refused_polls = 0;
+    };
+    std::map<std::string, std::string> m_files;  // id -> content
+    std::map<std::string, FakeBatch> m_batches;
+    BatchFault m_batch_fault = BatchFault::None;
+    int m_batch_fault_count = 2;
+    std::atomic<int> m_batch_polls{0};
+    int m_next_id = 0;
 
     ServerShape m_shape;
     httplib::Server m_server;
