@@ -424,10 +424,17 @@ TEST_CASE("batch submit, status, fetch: upload, validating -> in_progress -> com
     CHECK(status.code == 0);
     CHECK(status.out.find("in_progress") != std::string::npos);
     const int calls = server.CompletionCalls();
-    const auto fetch = RunGpm({"batch", "fetch", s.id, "--wait", "60", "--store", s.store}, dir.Path(), kEnv);
+    // The key from the environment goes in the Authorization header, nowhere else.
+    const std::string secret = "sk-batch-SECRET-93ab1";
+    auto env = kEnv;
+    env["OPENAI_API_KEY"] = secret;
+    const auto fetch = RunGpm({"batch", "fetch", s.id, "--wait", "60", "--store", s.store}, dir.Path(), env);
     INFO(fetch.out);
     INFO(fetch.err);
     CHECK(fetch.code == 0);
+    CHECK(server.Received().back().authorization == "Bearer " + secret);
+    for (const std::string& written : {fetch.out, fetch.err, ReadText(s.store), ReadText(dir / "ok.results.jsonl")})
+        CHECK(written.find(secret) == std::string::npos);
     CHECK(server.CompletionCalls() == calls);  // answered by the batch, not live
     CHECK(fetch.out.find("completed, 8 of 8 requests done") != std::string::npos);
     CHECK(fetch.out.find("imported 8 items (8 answers, 0 model errors)") != std::string::npos);
