@@ -25,6 +25,9 @@
 
 namespace gpm {
 
+// The status of a batch file a later export replaced (never submitted).
+constexpr const char* kBatchSuperseded = "superseded";
+
 // ---- export -------------------------------------------------------------------------
 
 int RunBatchExport(ExperimentStore& store, const std::string& run_id, const BatchExportOptions& o) {
@@ -46,13 +49,22 @@ int RunBatchExport(ExperimentStore& store, const std::string& run_id, const Batc
     try {
         const BatchPlan plan = OpenBatchPlan(store, run_id);
         if (!plan.warning.empty()) std::fprintf(stderr, "%s: warning: %s\n", o.command, plan.warning.c_str());
+        // A batch still running holds some of the pending items: their lines would go twice.
+        earlier = store.Batches(run_id);
+        for (const BatchRecord& b : earlier) {
+            BatchState state;
+            state.status = b.status;
+            if (!b.batch_id.empty() && !state.Terminal())
+                return fail(kExitBadInput, "part " + std::to_string(b.part + 1) + " of run " + run_id + " is batch " +
+                                               b.batch_id + ", " + b.status + ": gpm batch fetch " + run_id +
+                                               " first (or gpm batch cancel " + run_id + ")");
+        }
         exported = ExportBatch(plan, store, o.cache);
         split = SplitBatchLines(o.out, exported.lines);
         // Every file is checked before the first is written.
         for (const std::string& path : split.paths)
             if (const std::string conflict = OutputConflict("--out", path, {.store = store.Path()}); !conflict.empty())
                 return fail(kExitBadInput, conflict);
-        earlier = store.Batches(run_id);
         for (size_t f = 0; f < split.paths.size() && !exported.lines.empty(); ++f) {
             const size_t first = split.first_line[f];
             const size_t end = f + 1 < split.first_line.size() ? split.first_line[f + 1] : exported.lines.size();
@@ -70,6 +82,13 @@ int RunBatchExport(ExperimentStore& store, const std::string& run_id, const Batc
             store.PutBatch(batch);
             std::printf("lines: %d in %s\n", batch.lines, split.paths[f].c_str());
         }
+        // Files written before and never submitted: these lines replace theirs.
+        for (BatchRecord& b : earlier)
+            if (b.batch_id.empty() && b.status != kBatchSuperseded) {
+                b.status = kBatchSuperseded;
+                store.PutBatch(b);
+                std::printf("part %d (%s) is replaced by this export: do not submit it\n", b.part + 1, b.file.c_str());
+            }
         const RunStats stats = store.Stats(run_id);
         const std::optional<RunRecord> run = store.FindRun(run_id);
         const bool done = run && stats.done >= run->item_count;
@@ -256,7 +275,8 @@ int RunBatchSubmit(const ApiOptions& o) {
         model = plan.model.name.substr(plan.model.name.find(':') + 1);
         batches = store.Batches(run_id);
         if (batches.empty()) throw InputError("run " + run_id + " has no batch files: write them with gpm batch export first");
-        for (const BatchRecord& b : batches) ReadWhole(b.file);  // every file is there before the first is sent
+        for (const BatchRecord& b : batches)  // every file is there before the first is sent
+            if (b.status != kBatchSuperseded && b.batch_id.empty()) ReadWhole(b.file);
     } catch (const InputError& e) {
         std::fprintf(stderr, "%s: %s\n", command, e.what());
         return kExitBadInput;
@@ -270,6 +290,7 @@ int RunBatchSubmit(const ApiOptions& o) {
     int sent = 0;
     try {
         for (BatchRecord& b : batches) {
+            if (b.status == kBatchSuperseded) continue;
             if (!b.batch_id.empty()) {
                 std::printf("part %d: already submitted as %s\n", b.part + 1, b.batch_id.c_str());
                 continue;

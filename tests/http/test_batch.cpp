@@ -423,6 +423,11 @@ TEST_CASE("batch submit, status, fetch: upload, validating -> in_progress -> com
     const auto status = RunGpm({"batch", "status", s.id, "--store", s.store}, dir.Path(), kEnv);
     CHECK(status.code == 0);
     CHECK(status.out.find("in_progress") != std::string::npos);
+    // While it runs, its items are not exported again.
+    const auto twice = RunGpm({"batch", "export", "arc", "--resume", s.id, "--store", s.store, "--out", dir / "twice.jsonl"},
+                              dir.Path(), kEnv);
+    CHECK(twice.code == 2);
+    CHECK(twice.err.find("in_progress: gpm batch fetch " + s.id + " first") != std::string::npos);
     const int calls = server.CompletionCalls();
     // The key from the environment goes in the Authorization header, nowhere else.
     const std::string secret = "sk-batch-SECRET-93ab1";
@@ -461,9 +466,30 @@ TEST_CASE("batch fetch: expired, failed and cancelled batches; 429 while polling
         CHECK(fetch.out.find("imported 4 items (4 answers, 0 model errors)") != std::string::npos);
         CHECK(fetch.out.find("pending 4") != std::string::npos);
         CHECK(fetch.out.find("batch_expired 4") != std::string::npos);
+        {
+            ExperimentStore store(s.store);
+            CHECK(store.FindRun(s.id)->status == kRunSubmitted);
+            CHECK(store.Stats(s.id).done == 4);
+        }
+        // The pending half as a new batch file: submitted alone, then the run is whole.
+        server.SetBatchFault(gpm::testing::BatchFault::None);
+        const std::string more = dir / "more.jsonl";
+        const auto exp = RunGpm({"batch", "export", "arc", "--resume", s.id, "--store", s.store, "--out", more},
+                                dir.Path(), kEnv);
+        INFO(exp.err);
+        CHECK(exp.code == 0);
+        CHECK(exp.out.find("requests: 4 lines for 4 items") != std::string::npos);
+        const auto sub = RunGpm({"batch", "submit", "--run", s.id, "--base-url", server.BaseUrl(), "--store", s.store},
+                                dir.Path(), kEnv);
+        CHECK(sub.code == 0);
+        CHECK(sub.out.find("part 1: already submitted") != std::string::npos);
+        CHECK(sub.out.find("part 2 batch_") != std::string::npos);
+        const auto rest = RunGpm({"batch", "fetch", s.id, "--wait", "60", "--store", s.store}, dir.Path(), kEnv);
+        INFO(rest.out);
+        CHECK(rest.out.find("imported 4 items") != std::string::npos);
         ExperimentStore store(s.store);
-        CHECK(store.FindRun(s.id)->status == kRunSubmitted);
-        CHECK(store.Stats(s.id).done == 4);
+        CHECK(store.FindRun(s.id)->status == kRunFinished);
+        CHECK(store.Stats(s.id).done == 8);
     }
     SUBCASE("cancelled by the server: the same") {
         server.SetBatchFault(gpm::testing::BatchFault::Cancelled);
@@ -647,4 +673,34 @@ TEST_CASE("batch: a PCFG run exported, run by a fake run-batch (llama.cpp: a lin
         solved += live_results[i].correct.value_or(false);
     }
     CHECK(solved > 0);  // some answers right, so scoring is compared too
+}
+
+TEST_CASE("batch export --resume: a file never submitted is replaced, and submit leaves it out") {
+    TempDir dir;
+    gpm::testing::FakeOpenAiServer server;
+    const std::string store_path = dir / "store.sqlite";
+    const auto first = RunGpm({"batch", "export", "arc", "--arc-dir", gpm::test::DemoArcDir(), "--model",
+                               "openai:test-model", "--base-url", server.BaseUrl(), "--server", "openai", "--store",
+                               store_path, "--out", dir / "a.jsonl"},
+                              dir.Path(), kEnv);
+    REQUIRE(first.code == 0);
+    const std::string id = RunIdOf(first.out);
+    const auto again = RunGpm({"batch", "export", "arc", "--resume", id, "--store", store_path, "--out", dir / "b.jsonl"},
+                              dir.Path(), kEnv);
+    INFO(again.err);
+    REQUIRE(again.code == 0);
+    CHECK(again.out.find("part 1 (" + dir / "a.jsonl" + ") is replaced") != std::string::npos);
+    const auto sub = RunGpm({"batch", "submit", "--run", id, "--base-url", server.BaseUrl(), "--store", store_path},
+                            dir.Path(), kEnv);
+    CHECK(sub.code == 0);
+    int created = 0;
+    for (const auto& request : server.Received()) created += request.method == "POST" && request.path == "/v1/batches";
+    CHECK(created == 1);
+    ExperimentStore store(store_path);
+    const auto batches = store.Batches(id);
+    REQUIRE(batches.size() == 2);
+    CHECK(batches[0].status == "superseded");
+    CHECK(batches[0].batch_id.empty());
+    CHECK(batches[1].file == dir / "b.jsonl");
+    CHECK_FALSE(batches[1].batch_id.empty());
 }
