@@ -565,6 +565,8 @@ void AddEvalArcCommands(CliRegistry& cli) {
     CLI::App* batch = cli.batch_export->add_subcommand(
         "arc", "Write an ARC run's requests as OpenAI batch files (the options of gpm eval arc; --out is the file)");
     AddEvalArcOptions(batch, b);
+    batch->get_option("--out")->description("The requests file (JSONL); larger runs are split into FILE-1.jsonl, ...");
+    batch->get_option("--resume")->description("Write the lines of run RUN's pending items (not those of a batch still running)");
     cli.OnRun(batch, [b, batch] {
         b->given = GivenOptions(*batch);
         return RunBatchExportArc(*b);

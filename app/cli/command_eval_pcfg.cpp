@@ -535,6 +535,7 @@ void AddEvalPcfgCommands(CliRegistry& cli) {
     CLI::App* batch = cli.batch_export->add_subcommand(
         "pcfg", "Write a PCFG run's requests as OpenAI batch files (the options of gpm eval pcfg; --out is the file)");
     AddEvalPcfgOptions(batch, b);
+    batch->get_option("--resume")->description("Write the lines of run RUN's pending tasks (not those of a batch still running)");
     batch->add_option("--out", *out, "The requests file (JSONL); larger runs are split into FILE-1.jsonl, ...");
     cli.OnRun(batch, [b, batch, out] {
         b->given = GivenOptions(*batch);
