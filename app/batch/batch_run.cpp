@@ -168,7 +168,10 @@ public:
                 while (out.size() < samples) out.push_back(Failure(error, kind));
                 break;
             }
-            const size_t asked = static_cast<size_t>(std::max(1, planned[k].samples));
+            // The choices the line's body asked for: all the samples where the server takes
+            // n, else one (the request's own `samples` still counts all of them).
+            const size_t asked =
+                AcceptsSamplesPerRequest(m_client.Kind()) ? static_cast<size_t>(std::max(1, planned[k].samples)) : 1;
             size_t taken = 0;
             for (Completion& c : answer.choices) {
                 if (out.size() == samples || taken == asked) break;

@@ -203,6 +203,20 @@ TEST_CASE("batch: samples go one line each where the server takes no n (llama.cp
             CHECK(second.at("custom_id").get<std::string>().ends_with("#1"));
             CHECK_FALSE(first.at("body").contains("n"));
             CHECK(second.at("body").at("seed").get<long long>() == first.at("body").at("seed").get<long long>() + 1);
+            // Back in: an item needs every one of its lines; without its #1 it stays pending.
+            std::string results;
+            for (size_t i = 0; i < lines.size(); ++i)
+                if (i != 1) results += gpm::testing::AnswerBatchLine(lines[i], GridAnswers, BatchOutputShape::OpenAi) + "\n";
+            WriteText(dir / "samples.results.jsonl", results);
+            const auto imp = RunGpm({"batch", "import", "--run", id, "--store", store, dir / "samples.results.jsonl"},
+                                    dir.Path(), kEnv);
+            INFO(imp.err);
+            CHECK(imp.code == 0);
+            CHECK(imp.out.find("imported 7 items (7 answers, 0 model errors)") != std::string::npos);
+            CHECK(imp.out.find("pending 1") != std::string::npos);
+            const auto listed = RunGpm({"runs", "list", "--store", store}, dir.Path(), kEnv);
+            CHECK(listed.out.find("7/8") != std::string::npos);
+            CHECK(listed.out.find("exported (partly imported)") != std::string::npos);
         } else {
             REQUIRE(lines.size() == 8);
             CHECK(json::parse(lines[0]).at("body").at("n") == 2);
