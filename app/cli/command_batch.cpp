@@ -103,7 +103,9 @@ int RunBatchExport(ExperimentStore& store, const std::string& run_id, const Batc
         std::printf(" in %zu files (at most %zu lines and %zu MB a file)", split.paths.size(), kBatchMaxLines,
                     kBatchMaxBytes / 1000000);
     std::printf("\n");
-    if (exported.stored > 0) std::printf("stored without a request: %d items (from the cache)\n", exported.stored);
+    if (exported.stored > 0)
+        std::printf("stored without a request: %d items (answered by the cache, or refused before sending)\n",
+                    exported.stored);
     if (exported.present > 0) std::printf("already stored: %d items\n", exported.present);
     if (exported.lines.empty()) std::printf("nothing to send: every item of run %s is stored\n", run_id.c_str());
     return kExitOk;

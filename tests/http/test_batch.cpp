@@ -115,6 +115,23 @@ TEST_CASE("batch: export, a fake run-batch, import: the run equals the live run 
         for (size_t i = received_before; i < received.size(); ++i)
             if (received[i].path.ends_with("completions")) live_bodies.insert(received[i].body.dump());
         CHECK(server.CompletionCalls() - before == 8);
+        {
+            // Exported where the live run cached its answers: no line, every item stored.
+            auto cached = std::vector<std::string>{"batch", "export", "arc"};
+            cached.insert(cached.end(), common.begin(), common.end());
+            for (const std::string& a : std::vector<std::string>{"--store", live_store, "--out", dir / ("cached-" + endpoint + ".jsonl")})
+                cached.push_back(a);
+            const auto r = RunGpm(cached, dir.Path(), kEnv);
+            INFO(r.err);
+            CHECK(r.code == 0);
+            CHECK(r.out.find("requests: 0 lines for 0 items") != std::string::npos);
+            CHECK(r.out.find("stored without a request: 8 items") != std::string::npos);
+            ExperimentStore store(live_store);
+            const std::string cached_id = RunIdOf(r.out);
+            CHECK(store.FindRun(cached_id)->status == kRunFinished);
+            CHECK(store.Stats(cached_id).cached == 8);
+            CHECK(store.Batches(cached_id).empty());
+        }
 
         auto exp = std::vector<std::string>{"batch", "export", "arc"};
         exp.insert(exp.end(), common.begin(), common.end());
@@ -158,7 +175,7 @@ TEST_CASE("batch: export, a fake run-batch, import: the run equals the live run 
         CHECK(r_imp.out.find("imported 8 items (8 answers, 0 model errors)") != std::string::npos);
 
         ExperimentStore a(live_store), b(batch_store);
-        const std::string live_id = a.FindRun("last")->id;
+        const std::string live_id = RunIdOf(r_live.out);
         const auto live_results = a.Results(live_id);
         const auto batch_results = b.Results(id);
         REQUIRE(live_results.size() == 8);
