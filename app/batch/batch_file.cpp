@@ -88,24 +88,29 @@ BatchOutputLine ReadLine(const json& value, const std::string& where) {
     const auto error = value.find("error");
     const bool has_error = error != value.end() && !error->is_null();
     const auto response = value.find("response");
-    const bool has_response = response != value.end() && !response->is_null();
+    bool has_response = response != value.end() && !response->is_null();
     if (has_response) {
         if (!response->is_object()) Refuse(where, "response", "expected an object, got " + JsonExcerpt(*response));
+        long status_code = 200;
+        if (const auto status = response->find("status_code"); status != response->end()) {
+            if (!status->is_number_integer() || status->get<long long>() < 100 || status->get<long long>() > 599)
+                Refuse(where, "response.status_code", "expected an HTTP status 100..599, got " + JsonExcerpt(*status));
+            status_code = static_cast<long>(status->get<long long>());
+        }
         const auto body = response->find("body");
-        if (body != response->end()) {
+        if (body != response->end() && !body->is_null()) {
             if (!body->is_object() && !body->is_string())
                 Refuse(where, "response.body", "expected an object, got " + JsonExcerpt(*body));
             line.body = body->is_string() ? body->get<std::string>() : body->dump();
-            line.status_code = 200;
-            if (const auto status = response->find("status_code"); status != response->end()) {
-                if (!status->is_number_integer() || status->get<long long>() < 100 || status->get<long long>() > 599)
-                    Refuse(where, "response.status_code", "expected an HTTP status 100..599, got " + JsonExcerpt(*status));
-                line.status_code = static_cast<long>(status->get<long long>());
-            }
+            line.status_code = status_code;
         } else if (response->contains("choices")) {
             // vLLM run-batch writes the completion itself as the response.
             line.body = response->dump();
             line.status_code = 200;
+        } else if (has_error) {
+            // vLLM run-batch's failed request: {"status_code": 400, "body": null} and the error beside it.
+            has_response = false;
+            if (response->contains("status_code")) line.status_code = status_code;
         } else {
             Refuse(where, "response", "has neither body nor choices");
         }

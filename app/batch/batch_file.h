@@ -5,8 +5,9 @@
 // and results back, one a line, in either of two shapes:
 //   {"id": ..., "custom_id": ..., "response": {"status_code": 200, "request_id": ..., "body": {...}}, "error": null}
 //   {"id": ..., "custom_id": ..., "response": {"id": ..., "choices": [...]}}      (vLLM without status_code)
-// or, for a request that never ran (OpenAI's error file),
-//   {"custom_id": ..., "response": null, "error": {"code": "...", "message": "..."}}.
+// or, for a request that failed or never ran (OpenAI's error file, vLLM's error lines),
+//   {"custom_id": ..., "response": null, "error": {"code": "...", "message": "..."}}
+//   {"custom_id": ..., "response": {"status_code": 400, "request_id": ..., "body": null}, "error": "..."}.
 // Pure functions, no network and no store: every bad line can be tested byte by byte.
 #include <cstddef>
 #include <string>
@@ -42,7 +43,7 @@ struct BatchOutputLine {
     std::string file;
     int line = 0;          // 1-based
     std::string custom_id;
-    long status_code = 0;  // the response's HTTP status (200 when the shape has none); 0 with `error`
+    long status_code = 0;  // the response's HTTP status (200 when the shape has none); with `error`, 0 or the status beside it
     std::string body;      // the response body, JSON text
     std::string error;     // the line's error ("code: message"), when it carries no response
 };

@@ -153,8 +153,10 @@ public:
             ErrorKind kind = ErrorKind::None;
             llm::ParsedAnswer answer;
             if (!line.error.empty()) {
-                error = "the batch could not run the request: " + line.error;
-                kind = ErrorKind::Request;
+                error = "the batch could not run the request" +
+                        (line.status_code > 0 ? " (HTTP " + std::to_string(line.status_code) + ")" : std::string()) +
+                        ": " + line.error;
+                kind = line.status_code >= 400 ? llm::KindOfHttpError(line.status_code, line.error) : ErrorKind::Request;
             } else if (line.status_code < 200 || line.status_code >= 300) {
                 error = "the server answered HTTP " + std::to_string(line.status_code) + " in the batch: " +
                         llm::ServerMessage(line.body);

@@ -299,6 +299,11 @@ TEST_CASE("batch import: both output shapes, error lines, HTTP errors, duplicate
     results += gpm::testing::AnswerBatchLine(lines[0], GridAnswers, BatchOutputShape::OpenAi) + "\n";
     results += json{{"custom_id", id + ":training/nosuchtask:0"}, {"response", {{"status_code", 200}, {"body", GridAnswers(json{{"prompt", "x"}}, false).body}}}}.dump() + "\n";
     results += json{{"custom_id", "20260101-000000-abcd:training/x:0"}, {"response", {{"status_code", 200}, {"body", GridAnswers(json{{"prompt", "x"}}, false).body}}}}.dump() + "\n";
+    // vLLM run-batch's failed request: a status, no body, the error beside it.
+    results += json{{"id", "v1"}, {"custom_id", custom(7)},
+                    {"response", {{"status_code", 500}, {"request_id", "r7"}, {"body", nullptr}}},
+                    {"error", "Engine loop has died"}}
+                   .dump() + "\n";
     const std::string cut = gpm::testing::AnswerBatchLine(lines[6], GridAnswers, BatchOutputShape::OpenAi);
     results += cut.substr(0, cut.size() / 2);
     const std::string file = dir / "results.jsonl";
@@ -308,32 +313,35 @@ TEST_CASE("batch import: both output shapes, error lines, HTTP errors, duplicate
     INFO(imp.out);
     INFO(imp.err);
     CHECK(imp.code == 3);  // model errors stored, as a sweep with model errors
-    CHECK(imp.out.find("imported 5 items (3 answers, 2 model errors)") != std::string::npos);
-    CHECK(imp.out.find("pending 3") != std::string::npos);
+    CHECK(imp.out.find("imported 6 items (3 answers, 3 model errors)") != std::string::npos);
+    CHECK(imp.out.find("pending 2") != std::string::npos);
     CHECK(imp.out.find("request 2") != std::string::npos);
+    CHECK(imp.out.find("server 1") != std::string::npos);
     CHECK(imp.out.find("batch_expired 1") != std::string::npos);
     CHECK(imp.out.find("duplicate custom ids 1") != std::string::npos);
     CHECK(imp.out.find("unknown custom ids 1") != std::string::npos);
     CHECK(imp.out.find("lines of another run 20260101-000000-abcd: 1") != std::string::npos);
-    CHECK(imp.err.find("line 10 stops inside its JSON") != std::string::npos);
+    CHECK(imp.err.find("line 11 stops inside its JSON") != std::string::npos);
     {
         ExperimentStore store(store_path);
         const auto run = store.FindRun(id);
         CHECK(run->status == kRunExported);  // partly imported
         const RunStats stats = store.Stats(id);
-        CHECK(stats.done == 5);
-        CHECK(stats.errors == 2);
+        CHECK(stats.done == 6);
+        CHECK(stats.errors == 3);
+        std::map<std::string, int> kinds;
         for (const ResultRecord& rec : store.Results(id))
-            if (!rec.error.empty()) CHECK(rec.error_kind == "request");
+            if (!rec.error.empty()) ++kinds[rec.error_kind];
+        CHECK(kinds == std::map<std::string, int>{{"request", 2}, {"server", 1}});
     }
     const auto listed = RunGpm({"runs", "list", "--store", store_path}, dir.Path(), kEnv);
-    CHECK(listed.out.find("5/8") != std::string::npos);
+    CHECK(listed.out.find("6/8") != std::string::npos);
     CHECK(listed.out.find("exported") != std::string::npos);
 
     // Again: nothing changes.
     const auto again = RunGpm({"batch", "import", "--run", id, "--store", store_path, file}, dir.Path(), kEnv);
     CHECK(again.out.find("imported 0 items") != std::string::npos);
-    CHECK(again.out.find("already present 5") != std::string::npos);
+    CHECK(again.out.find("already present 6") != std::string::npos);
 
     // The rest live: the pending items and the two model errors are asked.
     const int calls = server.CompletionCalls();
