@@ -743,3 +743,24 @@ TEST_CASE("batch export --resume: a file never submitted is replaced, and submit
     CHECK(batches[1].file == dir / "b.jsonl");
     CHECK_FALSE(batches[1].batch_id.empty());
 }
+
+TEST_CASE("batch export: more than 50,000 lines go into files of at most 50,000, each recorded with the run") {
+    TempDir dir;
+    const std::string store_path = dir / "store.sqlite";
+    const auto r = RunGpm({"batch", "export", "pcfg", "--k", "8", "--w", "3", "--runs", "50001", "--model",
+                           "openai:test-model", "--base-url", "http://127.0.0.1:9/v1", "--server", "vllm", "--store",
+                           store_path, "--out", dir / "big.jsonl"},
+                          dir.Path(), kEnv);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find("lines: 50000 in " + dir / "big-1.jsonl") != std::string::npos);
+    CHECK(r.out.find("lines: 1 in " + dir / "big-2.jsonl") != std::string::npos);
+    CHECK(r.out.find("in 2 files (at most 50000 lines and 200 MB a file)") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "big.jsonl"));
+    CHECK(Lines(ReadText(dir / "big-2.jsonl")).size() == 1);
+    ExperimentStore store(store_path);
+    const auto batches = store.Batches(RunIdOf(r.out));
+    REQUIRE(batches.size() == 2);
+    CHECK(batches[0].lines == 50000);
+    CHECK(batches[1].part == 1);
+}
