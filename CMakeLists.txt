@@ -87,6 +87,7 @@ endif()
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(CURL REQUIRED IMPORTED_TARGET libcurl)
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
@@ -108,7 +109,7 @@ target_include_directories(gpm_render PUBLIC ${CMAKE_SOURCE_DIR}
   PRIVATE ${IMGUI_BACKEND_SOURCE_DIR} /usr/include/imgui/backends)
 target_compile_options(gpm_render PRIVATE ${GPM_WARNINGS})
 # Never link libGL or libOSMesa: both are opened at run time (docs/ARCHITECTURE.md, platform facts).
-target_link_libraries(gpm_render PUBLIC PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::STB ${CMAKE_DL_LIBS})
+target_link_libraries(gpm_render PUBLIC PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::STB PkgConfig::ZLIB ${CMAKE_DL_LIBS})
 
 # ---- gpm_widgets: ImGui drawing of domain values -----------------------------------
 file(GLOB GPM_WIDGETS_SOURCES CONFIGURE_DEPENDS widgets/*.cpp)

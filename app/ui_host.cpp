@@ -40,8 +40,7 @@ std::unique_ptr<UiHost> UiHost::CreateWindow(render::Size size, std::string* err
     return host;
 }
 
-bool UiHost::Init(render::Size size, bool window, std::string* error) {
-    IMGUI_CHECKVERSION();
+void UiHost::MakeImGuiContext() {
     m_context = ImGui::CreateContext();
     ImGui::SetCurrentContext(m_context);
     ImGuiIO& io = ImGui::GetIO();
@@ -51,14 +50,35 @@ bool UiHost::Init(render::Size size, bool window, std::string* error) {
     m_fonts = std::make_unique<render::FontSet>();
     m_fonts->Require(symbols::kAll);
     m_fonts->RebuildIfNeeded(nullptr);
+}
+
+void UiHost::PrepareOffscreenInput() {
+    ImGuiIO& io = ImGui::GetIO();
+    keys::UseGlfwKeyMap(io);
+    io.DeltaTime = 1.0f / 60.0f;
+    io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+}
+
+bool UiHost::Init(render::Size size, bool window, std::string* error) {
+    IMGUI_CHECKVERSION();
+    MakeImGuiContext();
     m_backend = window ? render::CreateWindowBackend(size, "GPM Workbench", error)
                        : render::CreateOffscreenBackend(size, error);
     if (!m_backend) return false;
-    if (!window) {
-        keys::UseGlfwKeyMap(io);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
-    }
+    if (!window) PrepareOffscreenInput();
+    return true;
+}
+
+bool UiHost::Reset(std::string* error) {
+    ImGuiContext* previous = m_context;
+    ImGui::SetCurrentContext(previous);
+    m_fonts.reset();
+    MakeImGuiContext();
+    const bool ok = m_backend->Rebind(previous, error);
+    ImGui::DestroyContext(previous);
+    ImGui::SetCurrentContext(m_context);
+    if (!ok) return false;
+    PrepareOffscreenInput();
     return true;
 }
 

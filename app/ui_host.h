@@ -28,6 +28,11 @@ public:
     // draw = false ImGui lays the frame out but nothing reaches GL: snapshots use that
     // for the frames that only let the layout settle.
     bool Frame(Workbench& workbench, bool draw = true);
+    // Offscreen: starts again as a host just created (a fresh ImGui context, style,
+    // fonts and input), keeping the GL context, so that the next image is drawn as by
+    // a new host without the cost of a context (batch export). Returns false and sets
+    // *error when the backend cannot; the host is then unusable.
+    bool Reset(std::string* error);
     // Reads back the frame just drawn (call before Present).
     render::Image Capture();
     void Present();
@@ -40,6 +45,9 @@ public:
 private:
     UiHost() = default;
     bool Init(render::Size size, bool window, std::string* error);
+    // The ImGui context with its settings, style and fonts (Init and Reset).
+    void MakeImGuiContext();
+    void PrepareOffscreenInput();
 
     ImGuiContext* m_context = nullptr;
     std::unique_ptr<render::FontSet> m_fonts;

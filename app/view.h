@@ -91,7 +91,8 @@ struct ViewCatalog {
 // One instance of every registered view, in navigator order (app/views.cpp), over
 // `arc` (null: views made only to check a scene's sections or list their names).
 std::vector<std::unique_ptr<View>> CreateViews(std::shared_ptr<const ArcSource> arc = nullptr);
-// The registered views over the ARC tasks of `arc`.
+// The registered views over the ARC tasks of `arc` (shared: batch export loads them once).
 ViewCatalog RegisteredViews(ArcSource arc);
+ViewCatalog RegisteredViews(std::shared_ptr<const ArcSource> arc);
 
 }  // namespace gpm

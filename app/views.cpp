@@ -35,9 +35,10 @@ std::vector<std::unique_ptr<View>> CreateViews(std::shared_ptr<const ArcSource> 
     return views;
 }
 
-ViewCatalog RegisteredViews(ArcSource arc) {
-    auto shared = std::make_shared<const ArcSource>(std::move(arc));
-    return {[shared] { return CreateViews(shared); }, shared->label};
+ViewCatalog RegisteredViews(ArcSource arc) { return RegisteredViews(std::make_shared<const ArcSource>(std::move(arc))); }
+
+ViewCatalog RegisteredViews(std::shared_ptr<const ArcSource> arc) {
+    return {[arc] { return CreateViews(arc); }, arc->label};
 }
 
 }  // namespace gpm

@@ -18,6 +18,7 @@
 #include <vector>
 
 struct ImDrawData;
+struct ImGuiContext;
 
 namespace gpm::render {
 
@@ -62,6 +63,15 @@ public:
     // GL version and renderer, e.g. "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)":
     // goldens belong to one context path, so logs and test messages name it.
     virtual std::string ContextDescription() const { return {}; }
+    // Moves the renderer's bindings from the ImGui context `previous` to the current
+    // one (a fresh context; the caller destroys `previous` afterwards), keeping the GL
+    // context: the next frames come out exactly as from a new backend, without the cost
+    // of making one (batch export draws every image this way). Offscreen only: the
+    // window answers false and sets *error.
+    virtual bool Rebind(ImGuiContext* /*previous*/, std::string* error) {
+        *error = std::string(Name()) + " cannot move to another ImGui context";
+        return false;
+    }
 };
 
 // The ImGui context must exist before either is created; the backend installs the

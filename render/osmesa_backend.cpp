@@ -126,6 +126,24 @@ public:
         ReloadFonts();
     }
 
+    bool Rebind(ImGuiContext* previous, std::string* error) override {
+        ImGuiContext* fresh = ImGui::GetCurrentContext();
+        MakeCurrent();
+        if (m_renderer_ready) {
+            ImGui::SetCurrentContext(previous);
+            ShutdownRenderer();
+            ImGui::SetCurrentContext(fresh);
+            m_renderer_ready = false;
+        }
+        m_frame_started = false;  // the font texture comes with the device objects again
+        if (!InitRenderer(m_api->GetProcAddress, error)) {
+            *error = "OSMesa: " + *error;
+            return false;
+        }
+        m_renderer_ready = true;
+        return true;
+    }
+
     Size FramebufferSize() const override { return m_size; }
     bool IsWindow() const override { return false; }
     std::string ContextDescription() const override { return m_description; }

@@ -4,6 +4,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <atomic>
 #include <cerrno>
@@ -28,12 +29,60 @@ void AppendBytes(void* context, void* data, int size) {
     target->bytes.insert(target->bytes.end(), begin, begin + size);
 }
 
+void AppendBigEndian(std::vector<unsigned char>& out, std::uint32_t value) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<unsigned char>(value >> shift));
+}
+
+void AppendChunk(std::vector<unsigned char>& out, const char* type, const unsigned char* data, std::size_t size) {
+    AppendBigEndian(out, static_cast<std::uint32_t>(size));
+    const std::size_t start = out.size();
+    out.insert(out.end(), type, type + 4);
+    if (size) out.insert(out.end(), data, data + size);
+    AppendBigEndian(out, static_cast<std::uint32_t>(
+                             crc32(0, out.data() + start, static_cast<uInt>(out.size() - start))));
+}
+
+// RGB, filter 0 on every row, zlib's deflate at level 1: 6-11 ms at 1280x800 where
+// stb's encoder with the same settings takes 28-33 ms, and the file is a little
+// smaller (BENCHMARKS.md, BM_PngWrite).
+bool EncodeFast(const Image& image, std::vector<unsigned char>* out) {
+    const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
+    std::vector<unsigned char> raw(row * static_cast<std::size_t>(image.height));
+    for (int y = 0; y < image.height; ++y) {
+        unsigned char* dst = &raw[row * static_cast<std::size_t>(y)];
+        const std::uint8_t* src = &image.rgba[static_cast<std::size_t>(y) * image.width * 4];
+        *dst++ = 0;  // filter: none
+        for (int x = 0; x < image.width; ++x, src += 4, dst += 3) std::memcpy(dst, src, 3);
+    }
+    z_stream z{};
+    if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return false;
+    std::vector<unsigned char> compressed(deflateBound(&z, static_cast<uLong>(raw.size())));
+    z.next_in = raw.data();
+    z.avail_in = static_cast<uInt>(raw.size());
+    z.next_out = compressed.data();
+    z.avail_out = static_cast<uInt>(compressed.size());
+    const int done = deflate(&z, Z_FINISH);
+    compressed.resize(z.total_out);
+    deflateEnd(&z);
+    if (done != Z_STREAM_END) return false;
+    static const unsigned char kSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    out->assign(kSignature, kSignature + sizeof kSignature);
+    std::vector<unsigned char> header;
+    AppendBigEndian(header, static_cast<std::uint32_t>(image.width));
+    AppendBigEndian(header, static_cast<std::uint32_t>(image.height));
+    header.insert(header.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, filter set 0, no interlace
+    AppendChunk(*out, "IHDR", header.data(), header.size());
+    AppendChunk(*out, "IDAT", compressed.data(), compressed.size());
+    AppendChunk(*out, "IEND", nullptr, 0);
+    return true;
+}
+
 std::string ErrnoText() {
     return std::strerror(errno);
 }
 
-// Writes all bytes to a new file at `path`, fsyncs and closes it.
-bool WriteFileDurably(const std::string& path, const std::vector<unsigned char>& bytes, std::string* error) {
+// Writes all bytes to a new file at `path`, fsyncs (with `sync`) and closes it.
+bool WriteFileDurably(const std::string& path, const std::vector<unsigned char>& bytes, bool sync, std::string* error) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {
         *error = "cannot create " + path + ": " + ErrnoText();
@@ -50,7 +99,7 @@ bool WriteFileDurably(const std::string& path, const std::vector<unsigned char>&
         }
         done += static_cast<std::size_t>(n);
     }
-    if (::fsync(fd) != 0) {
+    if (sync && ::fsync(fd) != 0) {
         *error = "cannot flush " + path + ": " + ErrnoText();
         ::close(fd);
         return false;
@@ -64,7 +113,7 @@ bool WriteFileDurably(const std::string& path, const std::vector<unsigned char>&
 
 }  // namespace
 
-bool WritePng(const std::string& path, const Image& image, std::string* error, PngSpeed speed) {
+bool WritePng(const std::string& path, const Image& image, std::string* error, PngSpeed speed, bool sync) {
     std::string scratch;
     if (!error) error = &scratch;
     const std::size_t expected = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4;
@@ -75,17 +124,21 @@ bool WritePng(const std::string& path, const Image& image, std::string* error, P
     }
 
     EncodeTarget encoded;
-    {
+    if (speed == PngSpeed::Fast) {
+        if (!EncodeFast(image, &encoded.bytes)) {
+            *error = "cannot encode " + path + " as PNG (out of memory?)";
+            return false;
+        }
+    } else {
         std::lock_guard<std::mutex> lock(g_encode_mutex);
         // Captures are opaque, so the file holds RGB: a quarter less to compress.
         std::vector<unsigned char> rgb(static_cast<std::size_t>(image.width) * image.height * 3);
         for (std::size_t i = 0, n = rgb.size() / 3; i < n; ++i) std::memcpy(&rgb[i * 3], &image.rgba[i * 4], 3);
         const int saved_filter = stbi_write_force_png_filter;
         const int saved_level = stbi_write_png_compression_level;
-        // Fast: no filter and zlib level 1 (1280x800: ~30 ms instead of ~80 ms, files about as large
-        // on UI frames). Smallest: stb's adaptive filters at its default level.
-        stbi_write_force_png_filter = speed == PngSpeed::Fast ? 0 : -1;
-        stbi_write_png_compression_level = speed == PngSpeed::Fast ? 1 : 8;
+        // stb's adaptive filters at its default level.
+        stbi_write_force_png_filter = -1;
+        stbi_write_png_compression_level = 8;
         const int ok = stbi_write_png_to_func(AppendBytes, &encoded, image.width, image.height, 3, rgb.data(),
                                               image.width * 3);
         stbi_write_force_png_filter = saved_filter;
@@ -100,7 +153,7 @@ bool WritePng(const std::string& path, const Image& image, std::string* error, P
     static std::atomic<unsigned> counter{0};
     const std::string temporary =
         path + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
-    if (!WriteFileDurably(temporary, encoded.bytes, error)) {
+    if (!WriteFileDurably(temporary, encoded.bytes, sync, error)) {
         ::unlink(temporary.c_str());
         return false;
     }

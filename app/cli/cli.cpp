@@ -10,6 +10,7 @@
 #include "app/cli/command_eval_complete.h"
 #include "app/cli/command_eval_improve.h"
 #include "app/cli/command_eval_pcfg.h"
+#include "app/cli/command_export.h"
 #include "app/cli/command_gui.h"
 #include "app/cli/command_runs.h"
 #include "app/cli/command_snapshot.h"
@@ -31,6 +32,7 @@ int RunCli(int argc, char** argv) {
     CliRegistry cli{app};
     AddGuiCommands(cli);
     AddSnapshotCommands(cli);
+    AddExportCommands(cli);
     cli.eval = app.add_subcommand("eval", "Run a benchmark sweep");
     AddVersionFlag(cli.eval);
     cli.eval->require_subcommand(1);

@@ -11,10 +11,10 @@
 #include "app/sources/arc_source.h"
 #include "app/cli/exit_codes.h"
 #include "app/cli/options.h"
+#include "app/cli/open_store.h"
 #include "app/cli/output_guard.h"
 #include "app/scene.h"
 #include "app/snapshot.h"
-#include "app/ui_host.h"
 #include "app/views/arc/arc_state.h"
 #include "app/workbench.h"
 #include "render/png.h"
@@ -31,43 +31,8 @@ const CLI::Validator kView(
     },
     "VIEW");
 
-double MsSince(std::chrono::steady_clock::time_point& t) {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
-    t = now;
-    return ms;
-}
 }  // namespace
 
-render::Image RenderSceneOffscreen(const AppState& state, const std::string& arc_dir, int frames,
-                                   SnapshotTimings* timings) {
-    SnapshotTimings local;
-    SnapshotTimings& t = timings ? *timings : local;
-    auto clock = std::chrono::steady_clock::now();
-    ArcSource source = LoadArcSource(arc_dir, state.data.arc_dir, state.data.split);
-    for (const auto& e : source.set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
-    Workbench wb(state, RegisteredViews(std::move(source)));
-    wb.SetSynchronous(true);  // the counts the scene asks for, not "counting..."
-    t.load_ms = MsSince(clock);
-    std::string error;
-    auto host = UiHost::CreateOffscreen({state.window_width, state.window_height}, &error);
-    if (!host) throw std::runtime_error(error);
-    t.context_ms = MsSince(clock);
-    // Frames until the layout has settled and the atlas holds every character shown;
-    // a text that keeps growing cannot hold the snapshot hostage.
-    // Only the last frame is drawn; the ones before it let the layout settle.
-    for (t.frames = 0; t.frames < frames || (host->Fonts().NeedsRebuild() && t.frames < frames + 4); ++t.frames) {
-        const bool last = t.frames + 1 >= frames && !host->Fonts().NeedsRebuild();
-        host->Frame(wb, last);
-        (t.frames == 0 ? t.first_frame_ms : t.frames_ms) += MsSince(clock);
-    }
-    if (!wb.Error().empty()) std::fprintf(stderr, "gpm: the view shows an error: %s\n", wb.Error().c_str());
-    render::Image image = host->Capture();
-    t.capture_ms = MsSince(clock);
-    return image;
-}
-
-// The scene, the tasks and an alphabet file: what --out must not overwrite.
 ReadPaths SnapshotReadPaths(const SnapshotOptions& o, const AppState& state) {
     ReadPaths read;
     std::error_code ec;
@@ -76,52 +41,99 @@ ReadPaths SnapshotReadPaths(const SnapshotOptions& o, const AppState& state) {
         if (std::filesystem::is_directory(path, ec)) read.folders.push_back({path, ".json"});
         else read.files.push_back(path);
     }
+    if (!o.run.empty()) read.store = ResolveStorePath(o.store);
     return read;
 }
 
-int RunSnapshot(const SnapshotOptions& o) {
+AppState SnapshotScene(const SnapshotOptions& o, const std::optional<StoredArcRun>& run) {
     AppState state;
+    if (!o.scene.empty()) state = LoadSceneFile(o.scene);
+    else state.view = o.view;
+    ArcViewState arc = ArcStateOf(state);
+    if (!o.task.empty()) {
+        arc.task = o.task;
+        arc.order.clear();
+    }
+    if (o.test_index) arc.test_index = *o.test_index;
+    if (!o.split.empty()) state.data.split = o.split;
+    if (run) {
+        // The prompt the run sent: its format and alphabet ({} stands for the digits).
+        arc.format = run->spec.format;
+        arc.alphabet = run->spec.alphabet.Tokens() == Alphabet::Digits().Tokens() ? std::vector<std::string>{}
+                                                                                : run->spec.alphabet.Tokens();
+        if (o.arc_dir.empty()) state.data.arc_dir = run->spec.arc_dir;
+        // The completion pane names the model that answered.
+        state.model.name = run->spec.model.name;
+        if (!run->spec.model.base_url.empty()) state.model.base_url = run->spec.model.base_url;
+    }
+    if (!o.format.empty()) arc.format = o.format;
+    if (!o.alphabet.empty()) arc.alphabet = ArcAlphabetTokens(o.alphabet, arc.format);
+    if (!o.model.empty()) state.model.name = o.model;
+    if (o.predict) arc.predict = true;
+    if (o.show_truth) arc.show_truth = true;
+    SetArcState(state, arc);
+    if (o.size) {
+        state.window_width = o.size->width;
+        state.window_height = o.size->height;
+    }
+    return state;
+}
+
+int OpenSnapshotRun(const SnapshotOptions& o, std::unique_ptr<ExperimentStore>* store,
+                    std::optional<StoredArcRun>* run) {
+    if (o.run.empty()) return kExitOk;
+    OpenedStore opened = OpenStore(o.store, StoreUse::ExistingToRead, "gpm " + o.command);
+    if (!opened.store) return opened.exit_code;
+    *store = std::move(opened.store);
+    *run = ReadArcRun(**store, o.run);
+    return kExitOk;
+}
+
+SnapshotData LoadSnapshotData(const SnapshotOptions& o, const AppState& scene, ExperimentStore* store,
+                              const std::optional<StoredArcRun>& run) {
+    SnapshotData data;
+    data.arc = std::make_shared<const ArcSource>(LoadArcSource(o.arc_dir, scene.data.arc_dir, scene.data.split));
+    if (run && store) {
+        data.run = run;
+        data.shown.arc = ArcResultsOver(store->Results(run->run.id), *data.arc, &data.warning);
+    }
+    return data;
+}
+
+int RunSnapshot(const SnapshotOptions& o) {
+    const std::string command = "gpm " + o.command;
     try {
-        if (!o.scene.empty()) state = LoadSceneFile(o.scene);
-        else state.view = o.view;
+        // The run first: its folder, format and alphabet shape the scene.
+        std::unique_ptr<ExperimentStore> store;
+        std::optional<StoredArcRun> run;
+        if (const int code = OpenSnapshotRun(o, &store, &run); code != kExitOk) return code;
+        const AppState state = SnapshotScene(o, run);
         if (const std::string conflict = OutputConflict("--out", o.out, SnapshotReadPaths(o, state)); !conflict.empty())
             throw InputError(conflict);
-        ArcViewState arc = ArcStateOf(state);
-        if (!o.task.empty()) {
-            arc.task = o.task;
-            arc.order.clear();
-        }
-        if (o.test_index) arc.test_index = *o.test_index;
-        if (!o.split.empty()) state.data.split = o.split;
-        if (!o.format.empty()) arc.format = o.format;
-        if (!o.alphabet.empty()) arc.alphabet = ArcAlphabetTokens(o.alphabet, arc.format);
-        if (!o.model.empty()) state.model.name = o.model;
-        if (o.predict) arc.predict = true;
-        if (o.show_truth) arc.show_truth = true;
-        SetArcState(state, arc);
-        if (o.size) {
-            state.window_width = o.size->width;
-            state.window_height = o.size->height;
-        }
+        const SnapshotData data = LoadSnapshotData(o, state, store.get(), run);
+        for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
+        if (!data.warning.empty()) std::fprintf(stderr, "%s: %s\n", command.c_str(), data.warning.c_str());
         SnapshotTimings t;
-        const render::Image image = RenderSceneOffscreen(state, o.arc_dir, o.frames, &t);
+        OffscreenRenderer renderer;
+        const render::Image image = renderer.Render(state, data.arc, data.shown, o.frames, &t);
         std::string error;
-        auto clock = std::chrono::steady_clock::now();
+        const auto png_start = std::chrono::steady_clock::now();
         if (!render::WritePng(o.out, image, &error)) {
-            std::fprintf(stderr, "gpm snapshot: %s\n", error.c_str());
+            std::fprintf(stderr, "%s: %s\n", command.c_str(), error.c_str());
             return kExitFailure;
         }
         if (o.timings)
             std::fprintf(stderr,
-                         "timings: tasks+model %.1f ms, GL context %.1f ms, first frame %.1f ms, %d more frames %.1f ms (only the last drawn), "
+                         "timings: view+results %.1f ms, GL context %.1f ms, first frame %.1f ms, %d more frames %.1f ms (only the last drawn), "
                          "capture %.1f ms, PNG %.1f ms\n",
-                         t.load_ms, t.context_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms, MsSince(clock));
+                         t.load_ms, t.context_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms,
+                         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - png_start).count());
         return kExitOk;
     } catch (const InputError& e) {
-        std::fprintf(stderr, "gpm snapshot: %s\n", e.what());
+        std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
         return kExitBadInput;
-    } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "gpm snapshot: %s\n", e.what());
+    } catch (const std::runtime_error& e) {  // StoreError, no GL context
+        std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
         return kExitFailure;
     }
 }
@@ -187,6 +199,9 @@ void AddSnapshotCommands(CliRegistry& cli) {
     AddBuiltinModelOption(cmd, snap.model, "Model for --predict");
     cmd->add_flag("--predict", snap.predict, "Run the model before rendering");
     cmd->add_flag("--show-truth", snap.show_truth, "Show the expected answer");
+    AddStoredRunOption(cmd, snap.run, "Show the answers of this stored ARC run (id or last); no model is asked")
+        ->excludes("--predict");
+    AddStoreOption(cmd, snap.store);
     cmd->add_flag("--timings", snap.timings, "Print how long each phase took");
     cmd->add_option("--frames", snap.frames, "Frames to draw before the capture")->check(CLI::Range(1, 100));
     cmd->add_option("--out", snap.out, "PNG file to write")->required();

@@ -160,6 +160,10 @@ CLI::Option* AddResumeOption(CLI::App* cmd, std::string& run, const std::string&
     return cmd->add_option("--resume", run, help)->check(kRun);
 }
 
+CLI::Option* AddStoredRunOption(CLI::App* cmd, std::string& run, const std::string& help) {
+    return cmd->add_option("--run", run, help)->check(kRun);
+}
+
 CLI::Option* AddRunArgument(CLI::App* cmd, std::string& run, const std::string& help) {
     return cmd->add_option("run", run, help)->required()->check(kRun);
 }

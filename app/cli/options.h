@@ -49,6 +49,8 @@ void AddRequestLimitOptions(CLI::App* cmd, double& timeout_s, int& retries);
 CLI::Option* AddStoreOption(CLI::App* cmd, std::string& store);
 // --resume RUN|last; `help` says what is skipped.
 CLI::Option* AddResumeOption(CLI::App* cmd, std::string& run, const std::string& help);
+// --run RUN|last: a stored run to show (snapshot, export); `help` says what of it.
+CLI::Option* AddStoredRunOption(CLI::App* cmd, std::string& run, const std::string& help);
 // The positional RUN|last of `gpm runs`.
 CLI::Option* AddRunArgument(CLI::App* cmd, std::string& run, const std::string& help);
 CLI::Option* AddNoCacheFlag(CLI::App* cmd, bool& no_cache);

@@ -208,16 +208,22 @@ void ForgetStaleResults(ExperimentStore& store, ArcSweep& sweep) {
 
 }  // namespace
 
-ArcSweep ReopenArcSweep(ExperimentStore& store, const std::string& run_id_or_last) {
+StoredArcRun ReadArcRun(ExperimentStore& store, const std::string& run_id_or_last) {
     const std::optional<RunRecord> run = store.FindRun(run_id_or_last, "arc");
     if (!run) {
         throw InputError(run_id_or_last == "last" ? "no ARC run in " + store.Path()
                                                   : "no run \"" + run_id_or_last + "\" in " + store.Path());
     }
     if (run->family != "arc") throw InputError("run " + run->id + " is a " + run->family + " run, not an ARC run");
+    return {*run, SpecOf(*run)};
+}
+
+ArcSweep ReopenArcSweep(ExperimentStore& store, const std::string& run_id_or_last) {
+    StoredArcRun stored = ReadArcRun(store, run_id_or_last);
+    const RunRecord* run = &stored.run;
     ArcSweep sweep;
-    sweep.run = *run;
-    sweep.spec = SpecOf(*run);
+    sweep.run = stored.run;
+    sweep.spec = std::move(stored.spec);
     if (const GridFormat* format = FindGridFormat(sweep.spec.format); format && sweep.spec.constrain)
         sweep.spec.params.constraint = ArcAnswerConstraint(*format, sweep.spec.alphabet);
     sweep.source = LoadArcSource(sweep.spec.arc_dir, "", sweep.spec.split);
@@ -231,6 +237,56 @@ ArcSweep ReopenArcSweep(ExperimentStore& store, const std::string& run_id_or_las
         sweep.run.item_count = sweep.Total();
     }
     return sweep;
+}
+
+std::vector<ArcTaskResult> ArcResultsOver(const std::vector<ResultRecord>& results, const ArcSource& source,
+                                          std::string* warning) {
+    std::unordered_map<std::string, size_t> by_name;  // "split/id" (or "id") -> task index
+    for (size_t i = 0; i < source.set.tasks.size(); ++i) {
+        const ArcTask& t = source.set.tasks[i];
+        by_name.emplace((t.split.empty() ? "" : t.split + "/") + t.id, i);
+    }
+    std::vector<std::string> hashes(source.set.tasks.size());
+    std::map<size_t, ArcTaskResult> found;
+    std::set<std::string> changed, gone;
+    for (const ResultRecord& r : results) {
+        const std::string name = (r.split.empty() ? "" : r.split + "/") + r.task_id;
+        const auto it = by_name.find(name);
+        if (it == by_name.end()) {
+            gone.insert(name);
+            continue;
+        }
+        const ArcTask& task = source.set.tasks[it->second];
+        std::string& hash = hashes[it->second];
+        if (!r.input_hash.empty()) {
+            if (hash.empty()) hash = ArcTaskHash(task);
+            if (r.input_hash != hash) {
+                changed.insert(name);
+                continue;
+            }
+        }
+        ArcTaskResult& held = found[it->second];
+        held.task_id = task.id;
+        held.split = task.split;
+        held.tests.push_back(ArcTestResultFromRecord(r));
+    }
+    std::vector<ArcTaskResult> out;
+    for (auto& [index, result] : found) {
+        std::sort(result.tests.begin(), result.tests.end(),
+                  [](const ArcTestResult& a, const ArcTestResult& b) { return a.test_index < b.test_index; });
+        out.push_back(std::move(result));
+    }
+    if (warning) {
+        warning->clear();
+        if (!changed.empty())
+            AddWarning(*warning, std::to_string(changed.size()) + (changed.size() == 1 ? " task" : " tasks") +
+                                     " changed since the run stored its answer (" + FewNames(changed) +
+                                     "): shown without it");
+        if (!gone.empty())
+            AddWarning(*warning, std::to_string(gone.size()) + (gone.size() == 1 ? " task of the run is" : " tasks of the run are") +
+                                     " not in " + source.label + " (" + FewNames(gone) + ")");
+    }
+    return out;
 }
 
 // ---- one item -----------------------------------------------------------------------

@@ -90,6 +90,19 @@ ArcSweep CreateArcSweep(ExperimentStore& store, const ArcSweepSpec& spec);
 // removed from the run; `warning` names both. Counts never exceed the items planned.
 ArcSweep ReopenArcSweep(ExperimentStore& store, const std::string& run_id_or_last);
 
+// A stored run read without changing the store (export, snapshot --run): the run and
+// its spec. Throws InputError when there is no such ARC run or its settings are damaged.
+struct StoredArcRun {
+    RunRecord run;
+    ArcSweepSpec spec;
+};
+StoredArcRun ReadArcRun(ExperimentStore& store, const std::string& run_id_or_last);
+// A run's stored results over the tasks of `source`, one entry per task with its tests
+// by index, as the ARC view shows them. A result whose task is not in `source`, or
+// changed since it was stored (ArcTaskHash), is left out and named in *warning.
+std::vector<ArcTaskResult> ArcResultsOver(const std::vector<ResultRecord>& results, const ArcSource& source,
+                                          std::string* warning);
+
 struct ArcSweepOutcome {
     // Every task with a finished test input, in source order, tests by index.
     std::vector<ArcTaskResult> tasks;

@@ -6,11 +6,14 @@
 // The ARC corpus is found through $GPM_ARC_DIR or ../shared/data/arc beside the
 // checkout; benchmarks that need it are skipped with a message when it is absent.
 #include <benchmark/benchmark.h>
+#include <stb_image_write.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 #include <filesystem>
 #include <string>
 
@@ -80,18 +83,43 @@ void BM_FirstFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_FirstFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 
+// stb_image_write with filter 0 at level 1 on RGB: the Fast encoder before zlib replaced it.
+std::size_t StbFastPng(const gpm::render::Image& image) {
+    std::vector<unsigned char> rgb(static_cast<std::size_t>(image.width) * image.height * 3);
+    for (std::size_t i = 0, n = rgb.size() / 3; i < n; ++i) std::memcpy(&rgb[i * 3], &image.rgba[i * 4], 3);
+    std::vector<unsigned char> bytes;
+    stbi_write_force_png_filter = 0;
+    stbi_write_png_compression_level = 1;
+    stbi_write_png_to_func(
+        [](void* context, void* data, int size) {
+            auto* out = static_cast<std::vector<unsigned char>*>(context);
+            out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+        },
+        &bytes, image.width, image.height, 3, rgb.data(), image.width * 3);
+    stbi_write_force_png_filter = -1;
+    stbi_write_png_compression_level = 8;
+    return bytes.size();
+}
+
 void BM_PngWrite(benchmark::State& state) {
     std::string error;
     auto host = gpm::UiHost::CreateOffscreen({1280, 800}, &error);
     gpm::Workbench wb(gpm::LoadSceneFile(kScene), gpm::RegisteredViews(gpm::LoadArcSource(gpm::DemoArcDir(), "", "all")));
     for (int i = 0; i < 3; ++i) host->Frame(wb);
     const gpm::render::Image image = host->Capture();
+    if (state.range(0) == 2) {
+        std::size_t bytes = 0;
+        for (auto _ : state) bytes = StbFastPng(image);  // encoding only, no file
+        state.SetLabel("before: stb, filter 0, level 1 (encoding only)");
+        state.counters["bytes"] = static_cast<double>(bytes);
+        return;
+    }
     const auto speed = state.range(0) == 0 ? gpm::render::PngSpeed::Fast : gpm::render::PngSpeed::Smallest;
     for (auto _ : state) gpm::render::WritePng(kOut, image, &error, speed);
-    state.SetLabel(state.range(0) == 0 ? "fast (filter 0)" : "smallest (adaptive filters)");
+    state.SetLabel(state.range(0) == 0 ? "fast: zlib level 1, filter 0 (file, fsync)" : "smallest: stb adaptive filters (file, fsync)");
     state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(kOut));
 }
-BENCHMARK(BM_PngWrite)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PngWrite)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ReadPixels(benchmark::State& state) {
     std::string error;

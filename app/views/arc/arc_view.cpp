@@ -290,6 +290,10 @@ const ArcTaskResult* ArcView::ResultFor(const std::string& task_id) const {
     return it == m_results.end() ? nullptr : &it->second;
 }
 
+void ArcView::ShowStoredResults(const std::vector<ArcTaskResult>& results) {
+    for (const ArcTaskResult& r : results) m_results[r.task_id] = r;
+}
+
 // ---- evaluate-all job --------------------------------------------------------------------
 
 void ArcView::StartEvaluateFiltered(ViewHost& host) {

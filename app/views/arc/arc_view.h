@@ -92,6 +92,9 @@ public:
     // Runs the host's model on every test input of the selected task.
     void PredictSelected(ViewHost& host);
     const ArcTaskResult* ResultFor(const std::string& task_id) const;
+    // Results read from a stored run (export, snapshot --run): shown as if predicted,
+    // replacing what the view holds for those tasks. No model is asked.
+    void ShowStoredResults(const std::vector<ArcTaskResult>& results);
 
     // ---- evaluate all (a stored sweep on the job's worker)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
