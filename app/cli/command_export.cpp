@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -68,29 +69,69 @@ struct ExportPlan {
     std::string out_dir;
     std::string title;  // the sheet's, "\n" between lines
     std::vector<std::string> skipped;  // task files that could not be read
+    bool timings = false;              // each worker prints where its time went
 };
 
 // What a worker says about one item: "" when its file is written, else why not.
 using Report = std::function<void(int item, const std::string& error)>;
 
+// Where a worker's time went, summed over its images (--timings).
+struct WorkerTimings {
+    SnapshotTimings sum;
+    double scene_ms = 0, png_ms = 0;
+    int images = 0;
+    void Add(const SnapshotTimings& t) {
+        sum.load_ms += t.load_ms;
+        sum.context_ms += t.context_ms;
+        sum.first_frame_ms += t.first_frame_ms;
+        sum.frames_ms += t.frames_ms;
+        sum.capture_ms += t.capture_ms;
+        ++images;
+    }
+    void Print(const std::string& command, int worker) const {
+        const double n = std::max(images, 1);
+        std::fprintf(stderr,
+                     "%s: worker %d, %d images, per image: scene %.1f ms, views %.1f ms, context (first) or reset %.1f ms, "
+                     "first frame %.1f ms, more frames %.1f ms, capture %.1f ms, PNG %.1f ms\n",
+                     command.c_str(), worker + 1, images, scene_ms / n, sum.load_ms / n, sum.context_ms / n,
+                     sum.first_frame_ms / n, sum.frames_ms / n, sum.capture_ms / n, png_ms / n);
+    }
+};
+
+double MsSince(std::chrono::steady_clock::time_point& t) {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+    return ms;
+}
+
 // The worker body, in a child process or (one job) in the command's own.
 void RenderItems(const ExportPlan& plan, int worker, int workers, const std::function<bool()>& stop,
                  const Report& report) {
     OffscreenRenderer renderer;  // one GL context, made on the first image and reused
+    WorkerTimings timings;
     for (size_t i = static_cast<size_t>(worker); i < plan.items.size(); i += static_cast<size_t>(workers)) {
-        if (stop()) return;
+        if (stop()) break;
         const ExportItem& item = plan.items[i];
         std::string error;
         try {
-            const render::Image image = renderer.Render(plan.scene_of(item), plan.arc, plan.shown);
+            auto clock = std::chrono::steady_clock::now();
+            const AppState scene = plan.scene_of(item);
+            timings.scene_ms += MsSince(clock);
+            SnapshotTimings t;
+            const render::Image image = renderer.Render(scene, plan.arc, plan.shown, 3, &t);
+            timings.Add(t);
+            clock = std::chrono::steady_clock::now();
             // No fsync per image (it cost 30 ms each here): the folder is synced once at the end.
             render::WritePng((fs::path(plan.out_dir) / item.file).string(), image, &error, render::PngSpeed::Fast, false);
+            timings.png_ms += MsSince(clock);
         } catch (const std::exception& e) {
             error = e.what();
             if (error.empty()) error = "failed";
         }
         report(static_cast<int>(i), error);
     }
+    if (plan.timings) timings.Print(plan.command, worker);
 }
 
 // Flushes the images written to disk, once for the whole folder.
@@ -560,6 +601,7 @@ int RunExportArc(const ExportArcOptions& o) {
         ExportPlan plan;
         plan.command = command;
         plan.out_dir = o.output.out_dir;
+        plan.timings = o.output.timings;
         plan.arc = data->arc;
         plan.shown = data->shown;
         if (data->run) plan.run = data->run->run;
@@ -620,6 +662,7 @@ int RunExportPcfg(const ExportPcfgOptions& o) {
         ExportPlan plan;
         plan.command = command;
         plan.out_dir = o.output.out_dir;
+        plan.timings = o.output.timings;
         plan.arc = std::make_shared<const ArcSource>(LoadArcSource("", "", "all"));
         plan.run = *record;
         plan.items = PlanPcfgItems(run, results);
@@ -647,6 +690,7 @@ void AddOutputOptions(CLI::App* cmd, ExportOutput& o) {
     AddSizeOption(cmd, o.size, "Image size (default 1280x800)");
     cmd->add_option("--jobs", o.jobs, "Worker processes, one GL context each (default: the cores)")->check(CLI::Range(1, 256));
     cmd->add_option("--sheet", o.sheet, "Contact sheet PNG of every image; an HTML index is written beside it");
+    cmd->add_flag("--timings", o.timings, "Print where each worker's time went, per image");
     AddQuietFlag(cmd, o.quiet);
 }
 

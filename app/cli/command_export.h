@@ -25,6 +25,7 @@ struct ExportOutput {
     int jobs = 0;       // worker processes; 0 = the cores
     std::string sheet;  // contact sheet PNG ("" = none); the HTML index goes beside it
     bool quiet = false;
+    bool timings = false;  // each worker prints where its time went
 };
 
 struct ExportArcOptions {

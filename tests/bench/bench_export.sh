@@ -45,16 +45,17 @@ printf 'snapshot 007bbfb7: median %s s, peak %s MiB (%s runs)\n' \
 # 2. A stored run over the corpus (builtin:identity: no server), whose answers are shown.
 "$gpm" eval arc --arc-dir "$arc" --model builtin:identity --quiet >/dev/null || true
 # 3. The first 40 tasks: one snapshot process per test input, against one export.
-tasks=$(ls "$arc/training" | head -40 | sed 's/\.json$//' | paste -sd,)
+tasks=$(cd "$arc/training" && printf '%s\n' *.json | sed -n '1,40{s/\.json$//;p}' | paste -sd,)
 : >"$work/loop"
+pairs=$(python3 -c "
+import json, sys
+for id in sys.argv[2].split(','):
+    for t in range(len(json.load(open(sys.argv[1] + '/training/' + id + '.json'))['test'])): print(id, t)" "$arc" "$tasks")
 start=$(date +%s.%N)
-for id in ${tasks//,/ }; do
-  tests=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['test']))" "$arc/training/$id.json")
-  for ((t = 0; t < tests; t++)); do
-    timed "$work/loop" "$gpm" snapshot --view arc --arc-dir "$arc" --task "$id" --test "$t" --run last \
-      --out "$work/loop-$id-$t.png"
-  done
-done
+while read -r id t; do
+  timed "$work/loop" "$gpm" snapshot --view arc --arc-dir "$arc" --task "$id" --test "$t" --run last \
+    --out "$work/loop-$id-$t.png"
+done <<<"$pairs"
 loop_s=$(echo "$(date +%s.%N) - $start" | bc)
 images=$(wc -l <"$work/loop")
 printf 'before, 40 tasks (%s images), one gpm snapshot each, sequential: %.2f s, %.1f images/s\n' \
@@ -69,13 +70,13 @@ for jobs in 1 2; do
 done
 
 # 4. Every test input of the corpus with the run's answers, --jobs 2, and the sheet.
-: >"$work/all"
-timed "$work/all" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 --out-dir "$work/all" --quiet
-printf 'export, all tasks, --jobs 2: %s s, peak %s MiB per process: %s\n' "$(cut -d' ' -f1 "$work/all")" \
-  "$(cut -d' ' -f2 "$work/all" | awk '{ printf "%.1f", $1 / 1024 }')" "$(tail -1 "$work/stdout")"
+: >"$work/all.time"
+timed "$work/all.time" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 --out-dir "$work/all" --quiet
+printf 'export, all tasks, --jobs 2: %s s, peak %s MiB per process: %s\n' "$(cut -d' ' -f1 "$work/all.time")" \
+  "$(cut -d' ' -f2 "$work/all.time" | awk '{ printf "%.1f", $1 / 1024 }')" "$(tail -1 "$work/stdout")"
 : >"$work/sheet"
 rm -rf "$work/all"
 timed "$work/sheet" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 --out-dir "$work/all" \
   --sheet "$work/sheet.png" --quiet
-printf 'the same with --sheet: %s s, peak %s MiB (the parent holds the sheet)\n' "$(cut -d' ' -f1 "$work/sheet")" \
-  "$(cut -d' ' -f2 "$work/sheet" | awk '{ printf "%.1f", $1 / 1024 }')"
+printf 'the same with --sheet: %s s, peak %s MiB (the parent holds the sheet), sheet %s\n' "$(cut -d' ' -f1 "$work/sheet")" \
+  "$(cut -d' ' -f2 "$work/sheet" | awk '{ printf "%.1f", $1 / 1024 }')" "$(file -b "$work/sheet.png" | cut -d, -f2)"
