@@ -1,6 +1,5 @@
 #include "render/contact_sheet.h"
 
-#include <stb_image_resize.h>
 #include <stb_truetype.h>
 
 #include <algorithm>
@@ -146,8 +145,35 @@ Image Thumbnail(const Image& image, int width, int height) {
     Image out;
     out.width = width;
     out.height = height;
-    out.rgba.resize(static_cast<std::size_t>(width) * height * 4);
-    stbir_resize_uint8(image.rgba.data(), image.width, image.height, 0, out.rgba.data(), width, height, 0, 4);
+    out.rgba.assign(static_cast<std::size_t>(width) * height * 4, 255);
+    if (image.width <= 0 || image.height <= 0) return out;
+    // Each thumbnail pixel is the mean of the source pixels its box covers (at least one).
+    std::vector<int> x0(static_cast<size_t>(width) + 1);
+    for (int x = 0; x <= width; ++x) x0[static_cast<size_t>(x)] = static_cast<int>(static_cast<long long>(x) * image.width / width);
+    std::vector<unsigned> sum(static_cast<size_t>(width) * 3);
+    for (int y = 0; y < height; ++y) {
+        const int ya = static_cast<int>(static_cast<long long>(y) * image.height / height);
+        const int yb = std::max(ya + 1, static_cast<int>(static_cast<long long>(y + 1) * image.height / height));
+        std::fill(sum.begin(), sum.end(), 0u);
+        for (int sy = ya; sy < yb; ++sy) {
+            const std::uint8_t* row = &image.rgba[static_cast<std::size_t>(sy) * image.width * 4];
+            for (int x = 0; x < width; ++x) {
+                const int xb = std::max(x0[static_cast<size_t>(x)] + 1, x0[static_cast<size_t>(x) + 1]);
+                unsigned* acc = &sum[static_cast<size_t>(x) * 3];
+                for (int sx = x0[static_cast<size_t>(x)]; sx < xb; ++sx) {
+                    acc[0] += row[sx * 4];
+                    acc[1] += row[sx * 4 + 1];
+                    acc[2] += row[sx * 4 + 2];
+                }
+            }
+        }
+        for (int x = 0; x < width; ++x) {
+            const unsigned n = static_cast<unsigned>(
+                (yb - ya) * std::max(1, x0[static_cast<size_t>(x) + 1] - x0[static_cast<size_t>(x)]));
+            std::uint8_t* dst = &out.rgba[(static_cast<std::size_t>(y) * width + x) * 4];
+            for (int k = 0; k < 3; ++k) dst[k] = static_cast<std::uint8_t>((sum[static_cast<size_t>(x) * 3 + k] + n / 2) / n);
+        }
+    }
     return out;
 }
 

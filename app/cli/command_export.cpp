@@ -70,6 +70,10 @@ struct ExportPlan {
     std::string title;  // the sheet's, "\n" between lines
     std::vector<std::string> skipped;  // task files that could not be read
     bool timings = false;              // each worker prints where its time went
+    // With --sheet: each worker also writes the image's thumbnail here (the parent
+    // composes the sheet from these small files; the folder is removed afterwards).
+    std::string thumb_dir;
+    render::Size thumb;
 };
 
 // What a worker says about one item: "" when its file is written, else why not.
@@ -125,6 +129,11 @@ void RenderItems(const ExportPlan& plan, int worker, int workers, const std::fun
             // No fsync per image (it cost 30 ms each here): the folder is synced once at the end.
             render::WritePng((fs::path(plan.out_dir) / item.file).string(), image, &error, render::PngSpeed::Fast, false);
             timings.png_ms += MsSince(clock);
+            std::string thumb_error;  // without it the sheet shows an empty box
+            if (error.empty() && !plan.thumb_dir.empty())
+                render::WritePng((fs::path(plan.thumb_dir) / item.file).string(),
+                                 render::Thumbnail(image, plan.thumb.width, plan.thumb.height), &thumb_error,
+                                 render::PngSpeed::Fast, false);
         } catch (const std::exception& e) {
             error = e.what();
             if (error.empty()) error = "failed";
@@ -342,31 +351,43 @@ const char* VerdictWord(render::SheetVerdict v) {
     return "";
 }
 
-// The sheet and, beside it, NAME.html; thumbnails are made one image at a time, so
-// memory grows with the sheet, not with the images.
-std::string WriteSheet(const ExportPlan& plan, const Outcome& outcome, const std::string& sheet_path, render::Size size) {
+// Page p (0-based) of the sheet: FILE.png, FILE-2.png, ...
+std::string SheetPage(const std::string& sheet_path, int page) {
+    if (page == 0) return sheet_path;
+    fs::path path(sheet_path);
+    return (path.parent_path() / (path.stem().string() + "-" + std::to_string(page + 1) + path.extension().string())).string();
+}
+
+// Cells on one page of the sheet: 20 rows of 6 (a 2004 x 4,940 image at 1280x800),
+// so that a page stays viewable and the sheet's memory does not grow with the run.
+constexpr int kSheetPageCells = 120;
+
+// The sheet's pages and, beside the first, NAME.html, from the workers' thumbnails.
+std::string WriteSheet(const ExportPlan& plan, const Outcome& outcome, const std::string& sheet_path) {
     std::vector<size_t> written;
     for (size_t i = 0; i < plan.items.size(); ++i)
         if (outcome.reported[i] && outcome.reported[i]->empty()) written.push_back(i);
     const render::SheetLayout layout;
-    const int title_lines = 1 + static_cast<int>(std::count(plan.title.begin(), plan.title.end(), '\n'));
-    const render::SheetGeometry g =
-        render::LayoutSheet(static_cast<int>(written.size()), size.width, size.height, layout, title_lines);
-    std::vector<render::SheetCell> cells;
-    for (size_t i : written) {
-        render::Image image;
-        std::string error;
-        render::SheetCell cell;
-        cell.label = plan.items[i].label;
-        cell.verdict = plan.items[i].verdict;
-        if (render::ReadPng((fs::path(plan.out_dir) / plan.items[i].file).string(), &image, &error))
-            cell.image = render::Thumbnail(image, g.thumb_width, g.thumb_height);
-        cells.push_back(std::move(cell));
-    }
+    const int pages = (static_cast<int>(written.size()) + kSheetPageCells - 1) / kSheetPageCells;
     std::string error;
     std::error_code ec;
     if (const fs::path parent = fs::path(sheet_path).parent_path(); !parent.empty()) fs::create_directories(parent, ec);
-    if (!render::WritePng(sheet_path, render::ComposeSheet(cells, plan.title, layout), &error)) return error;
+    for (int page = 0; page < pages; ++page) {
+        std::vector<render::SheetCell> cells;
+        for (size_t c = static_cast<size_t>(page) * kSheetPageCells;
+             c < written.size() && c < static_cast<size_t>(page + 1) * kSheetPageCells; ++c) {
+            const ExportItem& item = plan.items[written[c]];
+            render::SheetCell cell;
+            cell.label = item.label;
+            cell.verdict = item.verdict;
+            render::Image thumb;
+            if (render::ReadPng((fs::path(plan.thumb_dir) / item.file).string(), &thumb, &error)) cell.image = std::move(thumb);
+            cells.push_back(std::move(cell));
+        }
+        const std::string title =
+            plan.title + (pages > 1 ? " (page " + std::to_string(page + 1) + " of " + std::to_string(pages) + ")" : "");
+        if (!render::WritePng(SheetPage(sheet_path, page), render::ComposeSheet(cells, title, layout), &error)) return error;
+    }
 
     // The index: the same images, full size behind each thumbnail, with the verdicts.
     const fs::path sheet_dir = fs::absolute(sheet_path).parent_path();
@@ -380,8 +401,11 @@ std::string WriteSheet(const ExportPlan& plan, const Outcome& outcome, const std
         "figure{display:inline-block;margin:8px;vertical-align:top}img{width:320px;border:3px solid #3a3d44}"
         ".solved img{border-color:#4cc35a}.wrong img{border-color:#e5484d}.none img{border-color:#8a8f98}"
         ".solved figcaption{color:#4cc35a}.wrong figcaption{color:#e5484d}a{color:inherit}</style></head><body>\n<h1>" +
-        HtmlEscape(one_line) + "</h1>\n<p><a href=\"" + HtmlEscape(fs::path(sheet_path).filename().string()) +
-        "\">contact sheet</a></p>\n";
+        HtmlEscape(one_line) + "</h1>\n<p>contact sheet:";
+    for (int page = 0; page < pages; ++page)
+        html += " <a href=\"" + HtmlEscape(fs::path(SheetPage(sheet_path, page)).filename().string()) + "\">" +
+                (pages > 1 ? "page " + std::to_string(page + 1) : "the sheet") + "</a>";
+    html += "</p>\n";
     for (size_t i = 0; i < plan.items.size(); ++i) {
         const ExportItem& item = plan.items[i];
         if (!outcome.reported[i]) continue;  // interrupted before it
@@ -424,7 +448,7 @@ void CheckOutputs(const ExportOutput& o, const ReadPaths& read) {
 
 // Renders the plan's items into --out-dir with the workers, then the sheet; prints the
 // summary and returns the exit code.
-int RunPlan(const ExportPlan& plan, const ExportOutput& o, render::Size size) {
+int RunPlan(ExportPlan plan, const ExportOutput& o, render::Size size) {
     const char* command = plan.command.c_str();
     if (plan.items.empty()) throw InputError("nothing to export");
     std::error_code ec;
@@ -432,6 +456,12 @@ int RunPlan(const ExportPlan& plan, const ExportOutput& o, render::Size size) {
     if (ec) {
         std::fprintf(stderr, "%s: cannot make %s: %s\n", command, o.out_dir.c_str(), ec.message().c_str());
         return kExitFailure;
+    }
+    if (!o.sheet.empty()) {
+        plan.thumb_dir = (fs::path(o.out_dir) / ".sheet-thumbnails").string();
+        fs::create_directories(plan.thumb_dir, ec);
+        const render::SheetGeometry g = render::LayoutSheet(1, size.width, size.height, render::SheetLayout{});
+        plan.thumb = {g.thumb_width, g.thumb_height};
     }
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int jobs = std::max(1, std::min(o.jobs > 0 ? o.jobs : cores, static_cast<int>(plan.items.size())));
@@ -465,12 +495,18 @@ int RunPlan(const ExportPlan& plan, const ExportOutput& o, render::Size size) {
     std::printf("\n");
     std::fflush(stdout);
     if (!o.sheet.empty() && written > 0) {
-        if (const std::string error = WriteSheet(plan, outcome, o.sheet, size); !error.empty()) {
+        const std::string error = WriteSheet(plan, outcome, o.sheet);
+        fs::remove_all(plan.thumb_dir, ec);
+        if (!error.empty()) {
             std::fprintf(stderr, "%s: %s\n", command, error.c_str());
             return kExitFailure;
         }
-        std::printf("sheet: %s, index: %s\n", o.sheet.c_str(), fs::path(o.sheet).replace_extension(".html").c_str());
+        const int pages = (written + kSheetPageCells - 1) / kSheetPageCells;
+        std::printf("sheet: %s%s, index: %s\n", o.sheet.c_str(),
+                    pages > 1 ? (" and " + std::to_string(pages - 1) + " more pages").c_str() : "",
+                    fs::path(o.sheet).replace_extension(".html").c_str());
     }
+    if (!plan.thumb_dir.empty()) fs::remove_all(plan.thumb_dir, ec);
     if (outcome.interrupted) {
         std::fprintf(stderr, "%s: interrupted; the %d images written are complete\n", command, written);
         return kExitCancelled;
