@@ -14,10 +14,10 @@ enum class PngSpeed {
               // UI frames no smaller than Fast (BENCHMARKS.md, BM_PngWrite)
 };
 
-// Writes atomically (temporary file, then rename): an interrupted or crashed writer
-// never leaves a partial file under `path`. With `sync` the file is also flushed to
-// disk before the rename (fsync: 5-30 ms here); batch export passes false and syncs
-// its folder once at the end. Returns false and sets error.
+// Writes atomically (temporary file PATH.tmpPID-N, then rename): an interrupted or
+// crashed writer never leaves a partial file under `path`. With `sync` the file is
+// also flushed to disk before the rename (fsync: 15-30 ms here); batch export passes
+// false and syncs its folder once at the end. Returns false and sets error.
 bool WritePng(const std::string& path, const Image& image, std::string* error,
               PngSpeed speed = PngSpeed::Fast, bool sync = true);
 // Reads an RGBA PNG (for golden comparisons). Returns false and sets error.

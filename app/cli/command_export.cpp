@@ -195,6 +195,18 @@ std::string ReportLine(int item, const std::string& error) {
     _exit(0);  // no static destructors: Mesa's threads do not survive them
 }
 
+// A worker killed while writing leaves its temporary file (render::WritePng names it
+// FILE.tmpPID-N): removed, so that only complete images stay.
+void RemoveTemporaryFiles(const ExportPlan& plan, pid_t worker) {
+    const std::string mark = ".tmp" + std::to_string(worker) + "-";
+    for (const std::string& dir : {plan.out_dir, plan.thumb_dir}) {
+        std::error_code ec;
+        if (dir.empty()) continue;
+        for (const auto& entry : fs::directory_iterator(dir, ec))
+            if (entry.path().filename().string().find(mark) != std::string::npos) fs::remove(entry.path(), ec);
+    }
+}
+
 struct Outcome {
     std::vector<std::optional<std::string>> reported;  // per item: "" written, else the error; unset = not done
     bool interrupted = false;
@@ -304,15 +316,18 @@ Outcome RunWorkers(const ExportPlan& plan, int workers, Progress& progress, int*
         }
     }
     ::close(fds[0]);
-    for (size_t w = 0; w < children.size(); ++w) {
-        int status = 0;
-        while (waitpid(children[w], &status, 0) < 0 && errno == EINTR) {
+    for (size_t w = 0; w < static_cast<size_t>(workers); ++w) {
+        std::string why = "its worker could not be started";
+        if (w < children.size()) {
+            int status = 0;
+            while (waitpid(children[w], &status, 0) < 0 && errno == EINTR) {
+            }
+            const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+            if (clean || InterruptScope::Flag().load()) continue;
+            why = WIFSIGNALED(status) ? "its worker ended with signal " + std::to_string(WTERMSIG(status)) : "its worker failed";
+            RemoveTemporaryFiles(plan, children[w]);
         }
-        const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-        if (clean || InterruptScope::Flag().load()) continue;
-        // A worker that crashed: its items that were not reported failed with it.
-        const std::string why = WIFSIGNALED(status) ? "its worker ended with signal " + std::to_string(WTERMSIG(status))
-                                                    : "its worker failed";
+        // A worker that crashed or never started: its items that were not reported failed with it.
         for (size_t i = w; i < plan.items.size(); i += static_cast<size_t>(workers)) {
             if (out.reported[i]) continue;
             out.reported[i] = why;

@@ -265,3 +265,32 @@ TEST_CASE("export pcfg: one PNG per cell of a stored run, each equal to gpm snap
     CHECK(wrong.code == 2);
     CHECK(wrong.err.find("no run \"nosuch\"") != std::string::npos);
 }
+
+TEST_CASE("export arc: a worker that dies fails its remaining images; the other worker's go on") {
+    TempDir dir;
+    gpm::test::WriteGeneratedArcTasks(dir.Path() / "tasks", 40, 3);
+    const fs::path out = dir.Path() / "images";
+    gpm::test::Child child({"export", "arc", "--arc-dir", dir / "tasks", "--out-dir", out.string(), "--jobs", "2", "--size",
+                            "640x400", "--quiet"},
+                           {{"GPM_STORE", dir / "store.sqlite"}}, dir.Path(), "export");
+    // The workers are the export's children; kill one once images appear.
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (child.Running() && Files(out).size() < 2 && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    REQUIRE(child.Running());
+    const std::string children = gpm::test::ReadText("/proc/" + std::to_string(child.Pid()) + "/task/" +
+                                                     std::to_string(child.Pid()) + "/children");
+    const int worker = std::atoi(children.c_str());
+    REQUIRE(worker > 0);
+    kill(worker, SIGKILL);
+    CHECK(child.Wait() == 1);
+    int written = -1, total = -1, failed = -1;
+    REQUIRE(std::sscanf(child.Stdout().c_str(), "%d of %d images", &written, &total) == 2);
+    const size_t at = child.Stdout().find("; ");
+    REQUIRE(at != std::string::npos);
+    REQUIRE(std::sscanf(child.Stdout().c_str() + at, "; %d failed", &failed) == 1);
+    CHECK(failed > 0);
+    CHECK(written + failed == total);  // the other worker drew all of its share
+    CHECK(static_cast<size_t>(written) == Files(out).size());
+    CHECK(child.Stderr().find("its worker ended with signal 9") != std::string::npos);
+}
