@@ -627,9 +627,26 @@ nlohmann::json PcfgCellSection(const std::string& run_id, int alphabet, int k, i
     return {{"selected", run_id}, {"cell", {{"k", k}, {"w", w}, {"alphabet", alphabet}}}};
 }
 
+namespace {
+
+// The body's exit code; bad input exits 2, the rest (store, GL context) 1, in one line.
+int ExitCodeOf(const char* command, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "%s: %s\n", command, e.what());
+        return kExitBadInput;
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "%s: %s\n", command, e.what());
+        return kExitFailure;
+    }
+}
+
+}  // namespace
+
 int RunExportArc(const ExportArcOptions& o) {
     const char* command = "gpm export arc";
-    try {
+    return ExitCodeOf(command, [&] {
         SnapshotOptions base;  // what every image shares; SnapshotScene sets task and test per item
         base.view = "arc";
         base.arc_dir = o.arc_dir;
@@ -674,18 +691,12 @@ int RunExportArc(const ExportArcOptions& o) {
             plan.title += "\nrun " + data->run->run.id + " (" + data->run->run.model + "): " + std::to_string(solved) +
                           " \u2713 solved, " + std::to_string(wrong) + " \u2717 not";
         return RunPlan(plan, o.output, {scene.window_width, scene.window_height});
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "%s: %s\n", command, e.what());
-        return kExitBadInput;
-    } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "%s: %s\n", command, e.what());
-        return kExitFailure;
-    }
+    });
 }
 
 int RunExportPcfg(const ExportPcfgOptions& o) {
     const char* command = "gpm export pcfg";
-    try {
+    return ExitCodeOf(command, [&] {
         OpenedStore opened = OpenStore(o.store, StoreUse::ExistingToRead, command);
         if (!opened.store) return opened.exit_code;
         const std::optional<RunRecord> record = opened.store->FindRun(o.run, "pcfg");
@@ -725,13 +736,7 @@ int RunExportPcfg(const ExportPcfgOptions& o) {
         plan.title = "PCFG run " + record->id + " (" + record->model + ", " + PcfgAlphabetsLabel(run.spec.alphabets) +
                      "): " + std::to_string(plan.items.size()) + " cells";
         return RunPlan(plan, o.output, {base.window_width, base.window_height});
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "%s: %s\n", command, e.what());
-        return kExitBadInput;
-    } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "%s: %s\n", command, e.what());
-        return kExitFailure;
-    }
+    });
 }
 
 namespace {
