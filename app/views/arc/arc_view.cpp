@@ -516,6 +516,20 @@ std::string ArcView::SubmitHumanAnswer(ViewHost& host) {
     }
 }
 
+void ArcView::ShowStoredResults(const RunRecord& run, const std::vector<ArcTaskResult>& results) {
+    m_run = ArcShownRun{};
+    m_run.run = run;
+    const std::uint64_t sequence = ++m_sequence;
+    for (const ArcTaskResult& r : results) {
+        ArcShown& shown = m_run.tasks[r.task_id];
+        shown.origin = {run.model, run.server};
+        shown.run = run.id;
+        shown.sequence = sequence;
+        MergeInto(shown, r);
+    }
+    m_state.run = m_run_loaded = run.id;
+}
+
 // ---- evaluate-all job --------------------------------------------------------------------
 
 void ArcView::StartEvaluateFiltered(ViewHost& host) {

@@ -137,6 +137,9 @@ public:
     // Scores the painted answers and stores them as a run of the model "human", as a
     // sweep would; returns why not ("" = stored and shown).
     std::string SubmitHumanAnswer(ViewHost& host);
+    // Results of a stored run, read already (export, snapshot --run): the run shown,
+    // as ShowRun shows it, without asking the store again. No model is asked.
+    void ShowStoredResults(const RunRecord& run, const std::vector<ArcTaskResult>& results);
 
     // ---- evaluate all (a stored sweep on the job's worker)
     // A stored sweep of the tasks the navigator shows (app/sweep/arc_sweep.h): every
