@@ -202,8 +202,18 @@ void DrawTokenView(ArcView& arc, ViewHost& host, const std::string& prompt) {
     widgets::RecordItem("prompt/encoding");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Encoding: p50k_base is text-davinci-003's, cl100k_base gpt-4's");
     if (!view.tokenizer) {
+        // One short line that says what to do; the whole message (where gpm looked) on hover.
         ImGui::SameLine();
-        ImGui::TextColored(kRed, "%s", view.error.c_str());
+        const bool missing = view.error.find("not found") != std::string::npos;
+        ImGui::TextColored(kRed, "%s", missing ? (encoding + " is not installed: run scripts/setup").c_str() : view.error.c_str());
+        widgets::RecordItem("prompt/encoding_error");
+        if (missing && ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
+            ImGui::TextUnformatted(view.error.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
         return;
     }
     const size_t count = view.tokens.ids.size();
