@@ -66,7 +66,10 @@ GridHover DrawGrid(const char* id, const gpm::Grid& grid, ImVec2 box, const Grid
     }
     const bool marked = options.merged && options.merged->size() == grid.cells.size();
     if (marked && cell >= 4.0f) {
-        const ImU32 mark = IM_COL32(0xFF, 0x8C, 0x40, 255);
+        // White with a dark edge: unlike every ARC colour (orange, the old mark's
+        // colour, was too close to colour 7).
+        const ImU32 mark = IM_COL32(0xFF, 0xFF, 0xFF, 255);
+        const ImU32 edge = IM_COL32(0x10, 0x10, 0x10, 255);
         const float m = std::max(3.0f, cell * 0.35f);
         for (int r = 0; r < grid.rows; ++r)
             for (int c = 0; c < grid.cols; ++c) {
@@ -74,6 +77,7 @@ GridHover DrawGrid(const char* id, const gpm::Grid& grid, ImVec2 box, const Grid
                 // A corner triangle: visible on every colour, leaves the cell readable.
                 const ImVec2 tr(origin.x + static_cast<float>(c + 1) * cell, origin.y + static_cast<float>(r) * cell);
                 draw->AddTriangleFilled(ImVec2(tr.x - m, tr.y), tr, ImVec2(tr.x, tr.y + m), mark);
+                draw->AddLine(ImVec2(tr.x - m, tr.y), ImVec2(tr.x, tr.y + m), edge);
             }
     }
     if (borders) {
