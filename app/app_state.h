@@ -20,6 +20,8 @@ struct LayoutState {
     float navigator_width = 250.0f;
     float inspector_width = 330.0f;
     float prompt_height = 230.0f;
+    bool show_navigator = true;  // the View menu hides either side panel
+    bool show_inspector = true;
 };
 
 // The model name while the panel is on baselines and none was chosen yet.

@@ -44,6 +44,8 @@ std::string SceneToJson(const AppState& s) {
     j["layout"] = {{"navigator_width", s.layout.navigator_width},
                    {"inspector_width", s.layout.inspector_width},
                    {"prompt_height", s.layout.prompt_height}};
+    if (!s.layout.show_navigator) j["layout"]["show_navigator"] = false;
+    if (!s.layout.show_inspector) j["layout"]["show_inspector"] = false;
     j["data"] = {{"arc_dir", s.data.arc_dir}, {"split", s.data.split}};
     if (!s.data.recent.empty()) j["data"]["recent"] = s.data.recent;
     for (const auto& [name, state] : s.views) j[name] = state;
@@ -128,6 +130,8 @@ AppState SceneFromJson(const std::string& text, const std::string& label) {
     JsonFields layout = root.Object("layout");
     s.layout.navigator_width = static_cast<float>(layout.Number("navigator_width", s.layout.navigator_width, 80, 4000));
     s.layout.inspector_width = static_cast<float>(layout.Number("inspector_width", s.layout.inspector_width, 80, 4000));
+    s.layout.show_navigator = layout.Boolean("show_navigator", true);
+    s.layout.show_inspector = layout.Boolean("show_inspector", true);
     s.layout.prompt_height = static_cast<float>(layout.Number("prompt_height", s.layout.prompt_height, 60, 4000));
     layout.RejectUnknown();
 

@@ -33,6 +33,8 @@ void Workbench::HandleShortcuts() {
     }
     if (Ctrl() && Pressed('O')) m_open_popup = true;
     if (Ctrl() && Pressed('Q')) quit_requested = true;
+    if (Ctrl() && Pressed('1')) m_state.layout.show_navigator = !m_state.layout.show_navigator;
+    if (Ctrl() && Pressed('2')) m_state.layout.show_inspector = !m_state.layout.show_inspector;
     if (Pressed(keys::kF1)) m_help_popup = true;
     View* view = ActiveView();
     if (!view) return;
@@ -68,6 +70,11 @@ void Workbench::DrawMenuBar() {
         View* view = ActiveView();
         if (view) view->DrawEditMenu(*this);
         ImGui::MenuItem("(text fields: Ctrl+Z inside the field)", nullptr, false, false);
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        ImGui::MenuItem("Navigator", "Ctrl+1", &m_state.layout.show_navigator);
+        ImGui::MenuItem("Inspector", "Ctrl+2", &m_state.layout.show_inspector);
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Run")) {
@@ -190,6 +197,7 @@ void Workbench::DrawPopups() {
         rows.insert(rows.end(), {{"Esc", "cancel a running evaluation or sweep"},
                                  {"Ctrl+O / Ctrl+S", "open a scene / save the session"},
                                  {"Ctrl+Q", "quit (the session is saved)"},
+                                 {"Ctrl+1 / Ctrl+2", "hide or show the navigator / the inspector"},
                                  {"F1", "this list"}});
         if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_SizingFixedFit)) {
             for (const auto& row : rows) {
@@ -259,23 +267,29 @@ void Workbench::Frame() {
     const float status_h = ImGui::GetFrameHeightWithSpacing();
     const float body_h = std::max(100.0f, avail.y - status_h);
     const float sides_max = std::max(160.0f, std::min(avail.x - 2 * kBar - 200.0f, avail.x * 0.55f));
-    if (L.navigator_width + L.inspector_width > sides_max) {
-        const float scale = sides_max / (L.navigator_width + L.inspector_width);
-        L.navigator_width *= scale;
-        L.inspector_width *= scale;
+    // A hidden side panel (View menu, Ctrl+1 / Ctrl+2) keeps its width for when it comes back.
+    const float nav_w = L.show_navigator ? L.navigator_width : 0.0f;
+    const float inspector_w = L.show_inspector ? L.inspector_width : 0.0f;
+    if (nav_w + inspector_w > sides_max) {
+        const float scale = sides_max / (nav_w + inspector_w);
+        L.navigator_width *= L.show_navigator ? scale : 1.0f;
+        L.inspector_width *= L.show_inspector ? scale : 1.0f;
     }
-    float centre_w = avail.x - L.navigator_width - L.inspector_width - 2 * kBar;
+    float centre_w = avail.x - (L.show_navigator ? L.navigator_width + kBar : 0.0f) -
+                     (L.show_inspector ? L.inspector_width + kBar : 0.0f);
     L.prompt_height = std::clamp(L.prompt_height, 60.0f, std::max(60.0f, body_h - kBar - 120.0f));
     float canvas_h = body_h - L.prompt_height - kBar;
 
-    ImGui::BeginChild("##navigator", ImVec2(L.navigator_width, body_h), true);
-    DrawViewList(*this);
     View* view = ActiveView();
-    if (view) view->DrawNavigator(*this);
-    ImGui::EndChild();
-    ImGui::SameLine(0, 0);
-    widgets::Splitter("##split_nav", true, ImVec2(kBar, body_h), &L.navigator_width, &centre_w, 120.0f, 200.0f);
-    ImGui::SameLine(0, 0);
+    if (L.show_navigator) {
+        ImGui::BeginChild("##navigator", ImVec2(L.navigator_width, body_h), true);
+        DrawViewList(*this);
+        if (view) view->DrawNavigator(*this);
+        ImGui::EndChild();
+        ImGui::SameLine(0, 0);
+        widgets::Splitter("##split_nav", true, ImVec2(kBar, body_h), &L.navigator_width, &centre_w, 120.0f, 200.0f);
+        ImGui::SameLine(0, 0);
+    }
 
     ImGui::BeginChild("##centre", ImVec2(centre_w, body_h), false);
     // Canvas, bar and prompt pane fill the centre exactly: the spacing between them
@@ -302,12 +316,14 @@ void Workbench::Frame() {
     ImGui::EndChild();
     ImGui::EndChild();
 
-    ImGui::SameLine(0, 0);
-    widgets::Splitter("##split_inspector", true, ImVec2(kBar, body_h), &centre_w, &L.inspector_width, 200.0f, 160.0f);
-    ImGui::SameLine(0, 0);
-    ImGui::BeginChild("##inspector", ImVec2(L.inspector_width, body_h), true);
-    if (view) view->DrawInspector(*this);
-    ImGui::EndChild();
+    if (L.show_inspector) {
+        ImGui::SameLine(0, 0);
+        widgets::Splitter("##split_inspector", true, ImVec2(kBar, body_h), &centre_w, &L.inspector_width, 200.0f, 160.0f);
+        ImGui::SameLine(0, 0);
+        ImGui::BeginChild("##inspector", ImVec2(L.inspector_width, body_h), true);
+        if (view) view->DrawInspector(*this);
+        ImGui::EndChild();
+    }
 
     DrawStatusBar();
     DrawPopups();

@@ -341,3 +341,21 @@ TEST_CASE("File > Open task folder shows another folder's tasks, remembers it, a
     const gpm::AppState read = gpm::SceneFromJson(gpm::SceneToJson(saved), "session.json");
     CHECK(read.data.recent == saved.data.recent);
 }
+
+TEST_CASE("Ctrl+1 and Ctrl+2 hide and show the side panels") {
+    UiDriver ui({}, {900, 600});
+    CHECK(ui.Shows("nav/filter"));
+    ui.Key('1', /*ctrl=*/true);
+    CHECK_FALSE(ui.wb->State().layout.show_navigator);
+    CHECK_FALSE(ui.Shows("nav/filter"));
+    ui.Key('2', /*ctrl=*/true);
+    CHECK_FALSE(ui.Shows("model/kind/builtin"));
+    ui.Key('1', /*ctrl=*/true);
+    ui.Key('2', /*ctrl=*/true);
+    CHECK(ui.Shows("nav/filter"));
+    // Kept in scenes and sessions.
+    ui.Key('1', /*ctrl=*/true);
+    const gpm::AppState read = gpm::SceneFromJson(gpm::SceneToJson(ui.wb->StateForSession()), "session.json");
+    CHECK_FALSE(read.layout.show_navigator);
+    CHECK(read.layout.show_inspector);
+}
