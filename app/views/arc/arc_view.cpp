@@ -136,7 +136,9 @@ void ArcView::SelectTask(int index) {
     m_state.test_index = 0;
     m_state.order.clear();  // a new task starts with its pairs in file order
     m_panels.scroll_to_selected = true;
-    m_panels.human = HumanAnswerState{.colour = m_panels.human.colour};
+    const std::uint8_t colour = m_panels.human.colour;  // the colour chosen stays chosen
+    m_panels.human = HumanAnswerState{};
+    m_panels.human.colour = colour;
     InvalidatePrompt();
 }
 
