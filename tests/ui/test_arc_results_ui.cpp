@@ -21,14 +21,6 @@
 using gpm::testing::FreshStore;
 using gpm::testing::UiDriver;
 
-namespace {
-void WaitForJob(UiDriver& ui) {
-    for (int i = 0; i < 2000 && ui.Arc().JobRunning(); ++i) ui.Frame();
-    ui.Frame();
-    REQUIRE_FALSE(ui.Arc().JobRunning());
-}
-}  // namespace
-
 TEST_CASE("a prediction is marked stale when the prompt changes, and fresh again after F5") {
     UiDriver ui;
     ui.Click("arc/predict");
@@ -92,7 +84,7 @@ TEST_CASE("the navigator marks and counts one run; a prediction does not mix int
     UiDriver ui;
     ui.Type("nav/filter", "mirror");
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     const std::string run = ui.Arc().ShownRun().run.id;
     REQUIRE_FALSE(run.empty());
     CHECK(ui.Arc().State().run == run);
@@ -115,7 +107,7 @@ TEST_CASE("the run shown comes back from the store at start, and a run of other 
     {
         UiDriver ui;
         ui.Click("nav/evaluate");
-        WaitForJob(ui);
+        ui.WaitForJob();
         run = ui.Arc().ShownRun().run.id;
         saved = ui.wb->StateForSession();
     }
@@ -296,7 +288,7 @@ TEST_CASE("File > Export run results writes the shown run's results, as gpm runs
     UiDriver ui;
     CHECK(ui.wb->ExportRunResults(dir + "/none.jsonl").find("no stored run") != std::string::npos);
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     const std::string path = dir + "/run.jsonl";
     REQUIRE(ui.wb->ExportRunResults(path).empty());
     std::ifstream in(path);

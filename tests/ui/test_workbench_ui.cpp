@@ -137,20 +137,11 @@ TEST_CASE("opening a bad scene shows the error and keeps the state") {
     CHECK(ui.Arc().SelectedTask()->id == "grow");
 }
 
-namespace {
-// A fresh experiment store for one test, so runs and cache start empty.
-void WaitForJob(UiDriver& ui) {
-    for (int i = 0; i < 2000 && ui.Arc().JobRunning(); ++i) ui.Frame();
-    ui.Frame();
-    REQUIRE_FALSE(ui.Arc().JobRunning());
-}
-}  // namespace
-
 TEST_CASE("Evaluate runs every task shown on a worker, marks them and stores the run") {
     const std::string store_path = FreshStore("ui-evaluate");
     UiDriver ui;
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     for (const auto& task : ui.Arc().Source().set.tasks) CHECK(ui.Arc().ResultFor(task.id) != nullptr);
     CHECK(ui.Arc().ResultFor("mirror_symmetric")->Solved());
     CHECK_FALSE(ui.Arc().ResultFor("corners")->Solved());
@@ -170,10 +161,10 @@ TEST_CASE("Evaluate again: greedy answers come from the cache and are marked") {
     FreshStore("ui-evaluate-cache");
     UiDriver ui;
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     const std::string first = ui.Arc().LastRunId();
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     CHECK(ui.Arc().LastRunId() != first);
     INFO(ui.wb->Status());
     CHECK(ui.wb->Status().find("8 from the cache") != std::string::npos);
@@ -185,7 +176,7 @@ TEST_CASE("Evaluate takes only the tasks the filter shows") {
     UiDriver ui;
     ui.Type("nav/filter", "mirror");
     ui.Click("nav/evaluate");
-    WaitForJob(ui);
+    ui.WaitForJob();
     CHECK(ui.Arc().ResultFor("mirror") != nullptr);
     CHECK(ui.Arc().ResultFor("corners") == nullptr);
     gpm::ExperimentStore store(store_path);
@@ -241,7 +232,7 @@ TEST_CASE("the API key appears in no scene, session, request log or text on scre
     state.model.api_key_env = "GPM_UI_TEST_KEY";
     UiDriver ui(state);
     ui.Click("arc/predict");
-    WaitForJob(ui);
+    ui.WaitForJob();
     const gpm::ArcTaskResult* result = ui.Arc().ResultFor("corners");
     REQUIRE(result != nullptr);
     CHECK_FALSE(result->tests[0].completion.error.empty());  // connection refused, said so

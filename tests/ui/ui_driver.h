@@ -100,6 +100,12 @@ public:
         Frame();
     }
 
+    // Frames until the ARC view's job (a prediction, a sweep) is done; bounded.
+    void WaitForJob() {
+        for (int i = 0; i < 2000 && Arc().JobRunning(); ++i) Frame();
+        Frame();
+        REQUIRE_FALSE(Arc().JobRunning());
+    }
     // Whether the next frame draws the widget recorded as `name`.
     bool Shows(const std::string& name) {
         widgets::ClearItemRegistry();
