@@ -18,6 +18,7 @@
 using namespace gpm;
 using gpm::test::ReadText;
 using gpm::test::RunGpm;
+using gpm::test::RunIdOf;
 using gpm::test::TempDir;
 using gpm::test::WriteText;
 using gpm::testing::BatchOutputShape;
@@ -25,12 +26,6 @@ using gpm::testing::FakeAnswer;
 using nlohmann::json;
 
 namespace {
-
-std::string RunIdOf(const std::string& out) {
-    const std::string first = out.substr(0, out.find('\n'));
-    REQUIRE(first.rfind("run: ", 0) == 0);
-    return first.substr(5);
-}
 
 std::string PromptOf(const json& body) {
     if (body.contains("prompt")) return body.at("prompt").get<std::string>();

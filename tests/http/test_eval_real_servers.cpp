@@ -21,18 +21,13 @@
 using namespace gpm;
 using gpm::test::Child;
 using gpm::test::RunGpm;
+using gpm::test::RunIdOf;
 using gpm::test::TempDir;
 using gpm::testing::FakeOpenAiServer;
 using gpm::testing::ServerShape;
 using nlohmann::json;
 
 namespace {
-
-std::string RunIdOf(const std::string& out) {
-    const std::string first = out.substr(0, out.find('\n'));
-    REQUIRE(first.rfind("run: ", 0) == 0);
-    return first.substr(5);
-}
 
 std::vector<json> JsonLines(const std::string& path) {
     std::ifstream in(path);

@@ -15,17 +15,12 @@
 using namespace gpm;
 using gpm::test::Child;
 using gpm::test::RunGpm;
+using gpm::test::RunIdOf;
 using gpm::test::TempDir;
 
 namespace {
 
 constexpr const char* kSecret = "sk-test-SECRET-4f1c9";
-
-std::string RunIdOf(const std::string& out) {
-    const std::string first = out.substr(0, out.find('\n'));
-    REQUIRE(first.rfind("run: ", 0) == 0);
-    return first.substr(5);
-}
 
 std::string FileBytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

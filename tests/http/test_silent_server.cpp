@@ -17,6 +17,7 @@
 #include "tests/store/store_test_support.h"
 
 using namespace gpm;
+using gpm::test::RunIdOf;
 using gpm::test::Child;
 using gpm::test::TempDir;
 
@@ -50,12 +51,6 @@ private:
     int m_fd = -1;
     int m_port = 0;
 };
-
-std::string RunIdOf(const std::string& out) {
-    const std::string first = out.substr(0, out.find('\n'));
-    REQUIRE(first.rfind("run: ", 0) == 0);
-    return first.substr(5);
-}
 
 }  // namespace
 

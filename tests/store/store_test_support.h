@@ -204,6 +204,13 @@ struct RunResult {
     std::string out, err;
 };
 
+// The id a command prints on its first line, "run: ID".
+inline std::string RunIdOf(const std::string& out) {
+    const std::string first = out.substr(0, out.find('\n'));
+    REQUIRE(first.rfind("run: ", 0) == 0);
+    return first.substr(5);
+}
+
 inline RunResult RunGpm(const std::vector<std::string>& args, const std::filesystem::path& dir,
                         std::map<std::string, std::string> env = {}) {
     static std::atomic<int> counter{0};

@@ -14,17 +14,12 @@
 using namespace gpm;
 using gpm::test::Child;
 using gpm::test::RunGpm;
+using gpm::test::RunIdOf;
 using gpm::test::TempDir;
 
 namespace {
 
 std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
-
-std::string RunIdOf(const std::string& out) {
-    const std::string first = FirstLine(out);
-    REQUIRE(first.rfind("run: ", 0) == 0);
-    return first.substr(5);
-}
 
 // Results of a run with what must not depend on interruptions (no latency, no cached flag).
 std::vector<std::string> Comparable(ExperimentStore& store, const std::string& run_id) {
