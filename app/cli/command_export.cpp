@@ -261,9 +261,18 @@ Outcome RunInProcess(const ExportPlan& plan, Progress& progress, int* printed) {
     return out;
 }
 
+// True when FILE was put in place after SINCE: a worker killed between renaming its
+// image into place and reporting it has still written it whole.
+bool WrittenSince(const fs::path& file, fs::file_time_type since) {
+    std::error_code ec;
+    const auto written = fs::last_write_time(file, ec);
+    return !ec && written >= since;
+}
+
 Outcome RunWorkers(const ExportPlan& plan, int workers, Progress& progress, int* printed) {
     Outcome out;
     out.reported.resize(plan.items.size());
+    const auto started = fs::file_time_type::clock::now();
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
     InterruptScope interrupt(plan.command);  // no watcher thread: nothing runs beside the fork
@@ -330,6 +339,11 @@ Outcome RunWorkers(const ExportPlan& plan, int workers, Progress& progress, int*
         // A worker that crashed or never started: its items that were not reported failed with it.
         for (size_t i = w; i < plan.items.size(); i += static_cast<size_t>(workers)) {
             if (out.reported[i]) continue;
+            if (WrittenSince(fs::path(plan.out_dir) / plan.items[i].file, started)) {
+                out.reported[i] = "";
+                progress.Count(false);
+                continue;
+            }
             out.reported[i] = why;
             PrintFailure(plan, static_cast<int>(i), why, printed);
             progress.Count(true);
