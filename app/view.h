@@ -79,6 +79,9 @@ public:
     virtual bool Busy() const { return false; }
     // Snapshots: background computations finish before a frame is drawn.
     virtual void SetSynchronous(bool) {}
+    // The model the view runs, for the status bar, when it is not the model panel's
+    // ("" = the panel's): the completion views and the improve views choose their own.
+    virtual std::string OwnModel() const { return ""; }
     // What data the view shows, for the status bar ("demo tasks"); "" = nothing loaded.
     virtual std::string DataLabel() const { return ""; }
     // Strings the next frame may draw that the font atlas must cover.

@@ -224,7 +224,9 @@ void Workbench::DrawStatusBar() {
         }
     }
     ImGui::TextDisabled("%s", m_status.empty() ? "F1: keyboard shortcuts" : m_status.c_str());
-    const std::string right = m_state.model.name + "  |  " + m_catalog.data_label;
+    const View* view = ActiveView();
+    const std::string own = view ? view->OwnModel() : "";
+    const std::string right = (own.empty() ? m_state.model.name : own) + "  |  " + m_catalog.data_label;
     ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20.0f, ImGui::GetWindowWidth() - ImGui::CalcTextSize(right.c_str()).x - 16.0f));
     ImGui::TextDisabled("%s", right.c_str());
 }

@@ -34,6 +34,7 @@ bool IntField(const char* label, int& value, int lo, int hi) {
     FieldLabel(label);
     ImGui::PushID(label);
     const bool changed = ImGui::InputInt("##v", &value);
+    widgets::RecordItem(std::string("field/") + label);  // for tests: its + button is at the right end
     ImGui::PopID();
     value = std::clamp(value, lo, hi);
     return changed;

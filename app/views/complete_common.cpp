@@ -354,6 +354,30 @@ void PromptPane(ViewHost& host, const std::string& id, const std::string& prompt
 
 // ---- [runner] ---------------------------------------------------------------------------
 
+std::string SettingsDifference(const CompletionSettings& made, const CompletionSettings& now) {
+    std::vector<std::string> parts;
+    auto differs = [&](bool changed, const std::string& name, const std::string& then, const std::string& today) {
+        if (changed) parts.push_back(name + " " + then + " (now " + today + ")");
+    };
+    auto number = [](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        return std::string(text);
+    };
+    differs(made.trials != now.trials, "trials", std::to_string(made.trials), std::to_string(now.trials));
+    differs(made.temperature != now.temperature, "temperature", number(made.temperature), number(now.temperature));
+    differs(made.seed != now.seed, "seed", std::to_string(made.seed), std::to_string(now.seed));
+    differs(made.fill != now.fill, "fill", FillPolicyName(made.fill), FillPolicyName(now.fill));
+    auto band = [](int b) { return b < 0 ? std::string("none") : std::to_string(b); };
+    differs(made.dtw.band != now.dtw.band, "DTW band", band(made.dtw.band), band(now.dtw.band));
+    differs(made.max_tokens != now.max_tokens, "max tokens", std::to_string(made.max_tokens), std::to_string(now.max_tokens));
+    // The format is in the prompt: a change of it drops the trials instead.
+    if (parts.empty()) return "";
+    std::string text = "ran with ";
+    for (size_t i = 0; i < parts.size(); ++i) text += (i ? ", " : "") + parts[i];
+    return text;
+}
+
 std::unique_ptr<Model> MakeModel(ViewHost& host, const std::string& name, std::string* error) {
     // The server settings of the model panel (base URL, endpoint, key variable) with
     // this view's model name.

@@ -70,6 +70,9 @@ bool FormatSettings(FormatEdit& edit, CompletionSettings& settings, int dims);
 // not shown (they say nothing about a model, and would make snapshots differ).
 void TrialTable(const char* id, const std::vector<TrialResult>& trials, const std::string& model, int& selected,
                 float height);
+// What differs between the settings trials ran with and the inspector's now ("" when
+// nothing that changes them): "ran with temperature 0.7 (now 0), 11 trials (now 5)".
+std::string SettingsDifference(const CompletionSettings& made, const CompletionSettings& now);
 // "median DTW 12.3 (mean 13.1 ± 2.0 over 11 trials), 0.0% invalid" or "not run".
 std::string SummaryLine(const TrialSummary& summary);
 

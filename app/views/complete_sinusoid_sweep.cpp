@@ -12,8 +12,10 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/models/model_chain.h"
 #include "app/models/model_factory.h"
 #include "app/view_host.h"
+#include "app/views/result_origin.h"
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 
@@ -116,6 +118,7 @@ void SinusoidSweepView::Start(ViewHost& host, bool in_place) {
     m_selected_cell = m_cells.empty() ? -1 : 0;
     m_selected_trial = -1;
     m_run_label = std::string(SinusoidFamilyFormula(m_params.family));
+    m_made = {m_params, m_periods, m_models, m_settings, ServerLabel(host.CurrentModelSpec())};
     m_plot.auto_fit = true;
     const CompletionSettings settings = m_settings;
     const size_t n_periods = tasks.size();
@@ -133,6 +136,34 @@ void SinusoidSweepView::Start(ViewHost& host, bool in_place) {
     Poll();
     RebuildPlotData();
     if (in_place) host.SetStatus("sinusoid sweep: " + std::to_string(total) + " trials");
+}
+
+std::string SinusoidSweepView::OwnModel() const {
+    if (m_models.empty()) return "no model chosen";
+    return m_models.size() == 1 ? m_models[0] : m_models[0] + " + " + std::to_string(m_models.size() - 1) + " more";
+}
+
+std::string SinusoidSweepView::StaleReason(ViewHost& host) const {
+    if (m_cells.empty()) return "";
+    auto joined = [](const auto& values) {
+        std::string text;
+        for (const auto& v : values) {
+            std::ostringstream one;
+            one << v;
+            text += (text.empty() ? "" : ", ") + one.str();
+        }
+        return text;
+    };
+    if (m_made.params != m_params) return "ran for another function";
+    if (m_made.periods != m_periods) return "ran for periods " + joined(m_made.periods) + " (now " + joined(m_periods) + ")";
+    if (m_made.models != m_models) return "ran for " + joined(m_made.models) + " (now " + joined(m_models) + ")";
+    const std::string server = ServerLabel(host.CurrentModelSpec());
+    const bool servers = std::any_of(m_models.begin(), m_models.end(), [](const std::string& m) {
+        return m.rfind("builtin:", 0) != 0;
+    });
+    if (servers && m_made.server != server) return "ran at " + m_made.server + " (now " + server + ")";
+    if (!(m_made.settings.format == m_settings.format)) return "answers an earlier prompt";
+    return SettingsDifference(m_made.settings, m_settings);
 }
 
 void SinusoidSweepView::Poll() {
@@ -205,8 +236,9 @@ void SinusoidSweepView::DrawCanvas(ViewHost& host) {
     Poll();
     char detail[200];
     std::snprintf(detail, sizeof detail, "%s, %d trials a cell, %zu model%s",
-                  m_cells.empty() ? SinusoidFamilyFormula(m_params.family) : m_run_label.c_str(), m_settings.trials,
-                  m_models.size(), m_models.size() == 1 ? "" : "s");
+                  m_cells.empty() ? SinusoidFamilyFormula(m_params.family) : m_run_label.c_str(),
+                  m_cells.empty() ? m_settings.trials : m_made.settings.trials, m_models.size(),
+                  m_models.size() == 1 ? "" : "s");
     HeaderLine("DTW against context periods", detail, 130.0f);
     bool cancel = false;
     if (RunButton("sweep/run", m_job.Running(), &cancel, "Run sweep (F5)")) Start(host, false);
@@ -218,6 +250,7 @@ void SinusoidSweepView::DrawCanvas(ViewHost& host) {
     } else {
         ImGui::TextDisabled(m_cells.empty() ? "press Run sweep: every model at every number of context periods"
                                             : "mean \u00B1 sd over trials (whiskers), each trial a dot; lower is better");
+        DrawStaleNote(StaleReason(host), "F5 to run the sweep again", "sweep/stale");
     }
     if (m_cells.empty()) return;
 

@@ -32,6 +32,7 @@ public:
     void OnSceneOpened(ViewHost& host) override;
     std::string TextToDraw() const override;
     void Predict(ViewHost& host) override { Start(host, false); }
+    std::string OwnModel() const override;
 
     struct Cell {
         std::string model;
@@ -43,6 +44,9 @@ public:
     void Start(ViewHost& host, bool in_place);
     bool Running() const { return m_job.Running(); }
     const std::vector<Cell>& Cells() const { return m_cells; }
+    // Why the cells shown are not what Run sweep would give now ("" when they are, or
+    // none are shown): another function, periods, models, server, format or settings.
+    std::string StaleReason(ViewHost& host) const;
 
 private:
     struct Item {
@@ -62,6 +66,14 @@ private:
     std::vector<Cell> m_cells;
     Job<Item> m_job;
     std::string m_run_label;  // what the cells were computed for
+    // ... all of it, for StaleReason.
+    struct Made {
+        SinusoidParams params;
+        std::vector<double> periods;
+        std::vector<std::string> models;
+        CompletionSettings settings;
+        std::string server;
+    } m_made;
 
     // Plot buffers per model: x (periods, nudged apart), mean, mean - sd, mean + sd,
     // and every trial's DTW as points.

@@ -32,6 +32,8 @@ void SeriesTrialsView::Run(ViewHost& host) {
     m_selected = -1;
     m_failure.clear();
     m_trials_model = m_model;
+    m_trials_origin = OriginOf(SpecOf(host));
+    m_trials_settings = m_settings;
     const std::string problem = m_runner.Start(host, m_model, m_task, m_settings);
     if (!problem.empty()) {
         host.SetError(problem);
@@ -39,6 +41,19 @@ void SeriesTrialsView::Run(ViewHost& host) {
     }
     Poll();
     if (!m_runner.Running()) host.SetStatus(m_task.label + ": " + SummaryLine(Summarise(m_trials)) + " (" + m_model + ")");
+}
+
+ModelSpec SeriesTrialsView::SpecOf(ViewHost& host) const {
+    ModelSpec spec = host.CurrentModelSpec();
+    spec.name = m_model;
+    return spec;
+}
+
+std::string SeriesTrialsView::StaleReason(ViewHost& host) const {
+    if (m_trials.empty()) return "";
+    const std::string model = ModelDifference(m_trials_origin, OriginOf(SpecOf(host)));
+    if (!model.empty()) return model;
+    return SettingsDifference(m_trials_settings, m_settings);
 }
 
 void SeriesTrialsView::Poll() {
@@ -79,9 +94,12 @@ bool SeriesTrialsView::DrawRunHeader(ViewHost& host, const std::string& title, c
         const std::string label = "trial " + std::to_string(m_runner.Done()) + " of " + std::to_string(m_runner.Total());
         ImGui::ProgressBar(m_runner.Fraction(), ImVec2(-1, 0), label.c_str());
     } else if (!m_trials.empty()) {
+        const std::string stale = StaleReason(host);
         ImGui::TextColored(ui::kBlue, "%s", m_trials_model.c_str());
         ImGui::SameLine();
-        ImGui::TextUnformatted(SummaryLine(Summarise(m_trials)).c_str());
+        if (stale.empty()) ImGui::TextUnformatted(SummaryLine(Summarise(m_trials)).c_str());
+        else ImGui::TextDisabled("%s", SummaryLine(Summarise(m_trials)).c_str());
+        DrawStaleNote(stale, "F5 to run again", Name() + "/stale");
     } else {
         ImGui::TextDisabled("%s", idle.c_str());
     }

@@ -10,6 +10,7 @@
 
 #include "app/view.h"
 #include "app/views/complete_common.h"
+#include "app/views/result_origin.h"
 #include "tasks/complete/series_tasks.h"
 
 namespace gpm {
@@ -22,12 +23,19 @@ public:
     void CancelRunning() override { m_runner.Cancel(); }
     std::vector<Shortcut> Shortcuts() const override { return {{"F5, Ctrl+Enter", "run the trials"}}; }
     std::optional<ViewProgress> Progress() const override;
+    std::string OwnModel() const override { return m_model; }
 
     // Asks the model for the trials of the current task; a problem goes to the error bar.
     void Run(ViewHost& host);
     const std::vector<TrialResult>& Trials() const { return m_trials; }
+    // Why the trials shown are not what Run would give now ("" when they are, or none
+    // are shown): another model or server, or other settings. A change of the task
+    // or the prompt drops them instead.
+    std::string StaleReason(ViewHost& host) const;
 
 protected:
+    // The panel's server settings with this view's model name (what MakeModel creates).
+    ModelSpec SpecOf(ViewHost& host) const;
     // Regenerates the task and prompt when the settings changed since the last call.
     virtual void Refresh() = 0;
     virtual void RebuildPlotData() = 0;
@@ -56,6 +64,8 @@ protected:
 
     std::vector<TrialResult> m_trials;
     std::string m_trials_model;  // the model that gave m_trials
+    ModelOrigin m_trials_origin;           // ... with its server
+    CompletionSettings m_trials_settings;  // ... and the settings it ran with
     std::string m_failure;       // why the last run stopped early, or ""
     int m_selected = -1;
     complete_ui::FormatEdit m_format_edit;

@@ -296,9 +296,9 @@ void PcfgView::Poll(ViewHost& host) {
     for (PcfgTaskResult& r : update.results)
         if (r.prompt == m_prompt) {
             m_result = std::move(r);
-            m_result_model = m_job_model;
+            m_result_origin = m_job_origin;
             bool good = false;
-            host.SetStatus(m_task.Id() + ": " + PcfgVerdict(*m_result, &good) + " (" + m_result_model + ")");
+            host.SetStatus(m_task.Id() + ": " + PcfgVerdict(*m_result, &good) + " (" + m_result_origin.model + ")");
         }
     if (!update.failure.empty()) host.SetError(update.failure);
 }
@@ -327,7 +327,7 @@ void PcfgView::Predict(ViewHost& host) {
     params.logprobs = m.logprobs;
     // The task's own bound unless the user asked for fewer tokens.
     params.max_tokens = std::min(m.max_tokens > 0 ? m.max_tokens : 1 << 20, PcfgMaxAnswerTokens(m_task, m_settings));
-    m_job_model = model->Name();
+    m_job_origin = OriginOf(host.CurrentModelSpec());
     m_result.reset();
     Model* raw = model.get();
     const PcfgTask task = m_task;
@@ -409,7 +409,7 @@ void PcfgView::DrawCanvas(ViewHost& host) {
 // The verdict line under the program: what the model answered, or how to ask it.
 void PcfgView::DrawPrediction(ViewHost& host) {
     if (m_job.Running()) {
-        ImGui::TextColored(kAmber, "asking %s ...", m_job_model.c_str());
+        ImGui::TextColored(kAmber, "asking %s ...", m_job_origin.model.c_str());
         return;
     }
     if (!m_result) {
@@ -418,12 +418,20 @@ void PcfgView::DrawPrediction(ViewHost& host) {
     }
     bool good = false;
     const std::string verdict = PcfgVerdict(*m_result, &good);
-    ImGui::TextColored(ui::kBlue, "%s", m_result_model.c_str());
+    const std::string stale = StaleReason(host);
+    ImGui::TextColored(ui::kBlue, "%s", m_result_origin.model.c_str());
     ImGui::SameLine();
     ImGui::PushTextWrapPos(0);
-    ImGui::TextColored(good ? kGreen : kRed, "%s", verdict.c_str());
+    ImGui::TextColored(stale.empty() ? (good ? kGreen : kRed) : ImGui::GetStyle().Colors[ImGuiCol_TextDisabled], "%s",
+                       verdict.c_str());
     ImGui::PopTextWrapPos();
     widgets::RecordItem("pcfg/verdict");
+    DrawStaleNote(stale, "F5 to predict again", "pcfg/stale");
+}
+
+std::string PcfgView::StaleReason(ViewHost& host) const {
+    if (!m_result) return "";
+    return ModelDifference(m_result_origin, OriginOf(host.CurrentModelSpec()));
 }
 
 // The tree beside the chips when the canvas is wide enough, above them otherwise.
@@ -593,7 +601,7 @@ void PcfgView::DrawPromptPane(ViewHost& host) {
         ImGui::EndChild();
         return;
     }
-    SameLineIfFits(("from " + m_result_model).c_str());
+    SameLineIfFits(("from " + m_result_origin.model).c_str());
     ImGui::BeginChild("##pcfg_completion_text", ImVec2(0, 0), true);
     const PcfgTaskResult& r = *m_result;
     if (!r.completion.error.empty()) ui::WrappedText(kRed, "model error: " + r.completion.error);
@@ -611,7 +619,7 @@ void PcfgView::DrawPromptPane(ViewHost& host) {
     // Two items, so that a narrow pane moves the time to its own line instead of
     // wrapping it at its decimal point.
     ImGui::TextDisabled("finish %s", r.completion.finish_reason.empty() ? "-" : r.completion.finish_reason.c_str());
-    const std::string latency = ui::LatencyText(m_result_model, r.completion.latency_ms);
+    const std::string latency = ui::LatencyText(m_result_origin.model, r.completion.latency_ms);
     if (!SameLineIfFits(latency.c_str())) ImGui::TextDisabled("%s", latency.c_str());
     if (!r.completion.tokens.empty()) {
         double sum = 0;
@@ -663,7 +671,7 @@ std::string PcfgView::TextToDraw() const {
     for (const std::string& token : m_settings.alphabet.Tokens()) text += token;
     if (m_result) {
         text += m_result->completion.text.substr(0, 4096) + m_result->completion.error + m_result->decode_error;
-        text += m_result_model;
+        text += m_result_origin.model;
     }
     return text;
 }

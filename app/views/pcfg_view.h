@@ -14,6 +14,7 @@
 #include "app/jobs/job.h"
 #include "app/view.h"
 #include "app/views/pcfg_choices.h"
+#include "app/views/result_origin.h"
 #include "tasks/transform/pcfg.h"
 #include "tasks/transform/pcfg_eval.h"
 
@@ -53,6 +54,10 @@ public:
     const std::string& Problem() const { return m_error; }
     const std::optional<PcfgTaskResult>& Result() const { return m_result; }
     bool Running() const { return m_job.Running(); }
+    // Why the shown result is not the panel model's answer ("" when it is, or none is
+    // shown). A prompt change drops the result instead: it would be scored against
+    // another truth.
+    std::string StaleReason(ViewHost& host) const;
 
 private:
     // Regenerates task, alphabet and prompt when the parameters changed; drops a
@@ -81,9 +86,9 @@ private:
     std::string m_prefix;
 
     std::optional<PcfgTaskResult> m_result;
-    std::string m_result_model;
+    ModelOrigin m_result_origin;  // the model that gave m_result
     Job<PcfgTaskResult> m_job;
-    std::string m_job_model;
+    ModelOrigin m_job_origin;
 };
 
 }  // namespace gpm

@@ -67,6 +67,18 @@ public:
         IO().MouseDown[0] = false;
         Frame();
     }
+    // Clicks the + button of a number field (ui::IntField, recorded as "field/LABEL").
+    void Increment(const std::string& label) {
+        const widgets::RecordedItem* item = widgets::FindRecordedItem("field/" + label);
+        REQUIRE_MESSAGE(item, "no number field " << label);
+        const float button = item->max.y - item->min.y;  // ImGui's step buttons are square
+        IO().MousePos = ImVec2(item->max.x - button * 0.5f, item->Centre().y);
+        Frame();
+        IO().MouseDown[0] = true;
+        Frame();
+        IO().MouseDown[0] = false;
+        Frame();
+    }
     // Presses on `from`, moves in steps onto `to` and lets go there (drag and drop).
     void Drag(const std::string& from_name, const std::string& to_name) {
         const ImVec2 from = Where(from_name);

@@ -274,10 +274,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
                         shown->origin.model + (shown->run.empty() ? ", predicted (F5)" : ", run " + shown->run));
         widgets::RecordItem("arc/origin");
     }
-    if (!stale.empty()) {
-        ui::WrappedText(kAmber, std::string(symbols::kWarning) + " " + stale + ": F5 to predict again");
-        widgets::RecordItem("arc/stale");
-    }
+    DrawStaleNote(stale, "F5 to predict again", "arc/stale");
     if (tr && tr->correct) {
         char verdict[128];
         if (*tr->correct) std::snprintf(verdict, sizeof verdict, "%s correct", symbols::kSolved);

@@ -2,16 +2,10 @@
 
 #include <algorithm>
 
-#include "app/models/model_chain.h"
-#include "app/store/stable_hash.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/views/arc/human_answer.h"
 
 namespace gpm {
-
-ModelOrigin OriginOf(const ModelSpec& spec) { return {spec.name, ServerLabel(spec)}; }
-
-std::string PromptHash(const std::string& prompt) { return HashHex(StableHash64(prompt)); }
 
 const ArcTestResult* ArcShown::Test(int test_index) const {
     for (const auto& t : result.tests)
@@ -59,10 +53,7 @@ std::string StaleReason(const ArcShown& shown, int test_index, const std::string
     const auto hash = shown.prompt_hashes.find(test_index);
     if (hash != shown.prompt_hashes.end() && hash->second != PromptHash(current_prompt))
         return "answers an earlier prompt";
-    if (shown.origin.model != current_model.model) return "from " + shown.origin.model + ", not " + current_model.model;
-    if (shown.origin.server != current_model.server)
-        return "from " + shown.origin.model + " at " + shown.origin.server + ", not at " + current_model.server;
-    return "";
+    return ModelDifference(shown.origin, current_model);
 }
 
 }  // namespace gpm

@@ -8,20 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "app/models/model_factory.h"
 #include "app/store/experiment_store.h"
+#include "app/views/result_origin.h"
 #include "tasks/transform/arc_eval.h"
 
 namespace gpm {
-
-// Which model answered, as the store names it: "builtin:ngram", "openai:llama" with
-// the server's base URL ("builtin" for baselines).
-struct ModelOrigin {
-    std::string model;
-    std::string server = "builtin";
-    bool operator==(const ModelOrigin&) const = default;
-};
-ModelOrigin OriginOf(const ModelSpec& spec);
 
 struct ArcShown {
     ArcTaskResult result;
@@ -38,8 +29,6 @@ struct ArcShownRun {
     std::map<std::string, ArcShown> tasks;  // by task id
     int Answered() const;  // test inputs with a stored result
 };
-
-std::string PromptHash(const std::string& prompt);
 
 // Everything the store holds for one ARC run, by task.
 ArcShownRun LoadShownRun(ExperimentStore& store, const RunRecord& run, std::uint64_t sequence);

@@ -16,6 +16,8 @@
 
 #include "app/view_host.h"
 #include "app/views/complete_common.h"
+#include "app/views/result_origin.h"
+#include "app/models/model_chain.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_models.h"
 #include "widgets/context_list_buffer.h"
@@ -91,6 +93,44 @@ const std::vector<EpisodeRecord>& ImproveView::ShownEpisodes() const {
 std::string ImproveView::Provenance() const {
     if (!m_shown) return "no run yet";
     return m_shown->model + " \u00B7 " + m_shown->Label();
+}
+
+std::string ImproveView::StaleReason(ViewHost& host) const {
+    if (!m_shown || m_job.Running()) return "";
+    const ImproveRunSpec& made = m_shown->run.spec;
+    const ImproveRunSpec now = SpecOf(host);
+    std::string parts;
+    auto differs = [&](const std::string& name, const std::string& then, const std::string& today) {
+        if (then != today) parts += (parts.empty() ? "" : ", ") + name + " " + then + " (now " + today + ")";
+    };
+    auto number = [](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        return std::string(text);
+    };
+    auto episodes = [&](const ImproveRunSpec& s) {
+        return std::to_string(s.episodes < 0 ? DefaultModelEpisodes(s.environment) : s.episodes);
+    };
+    auto random = [&](const ImproveRunSpec& s) {
+        return std::to_string(s.random_episodes < 0 ? DefaultRandomEpisodes(s.environment) : s.random_episodes);
+    };
+    differs("model", m_shown->model, now.model.name);
+    if (!IsBuiltinModel(now.model)) differs("server", ServerLabel(made.model), ServerLabel(now.model));
+    differs("episodes", episodes(made), episodes(now));
+    differs("random episodes", random(made), random(now));
+    differs("trials", std::to_string(made.trials), std::to_string(now.trials));
+    differs("seed", std::to_string(made.seed), std::to_string(now.seed));
+    differs("ordering", OrderTitle(made.ordering), OrderTitle(now.ordering));
+    differs("labels", made.reward_labels ? "on" : "off", now.reward_labels ? "on" : "off");
+    differs("token budget", std::to_string(made.token_budget), std::to_string(now.token_budget));
+    differs("temperature", number(made.params.temperature), number(now.params.temperature));
+    if (m_task == ImproveTask::CartPole) {
+        auto target = [](const CartPoleTargetSettings& t) {
+            return t.fixed ? "fixed " + std::to_string(*t.fixed) : "best + " + std::to_string(t.margin);
+        };
+        differs("target", target(made.cartpole_target), target(now.cartpole_target));
+    }
+    return parts.empty() ? "" : "ran with " + parts;
 }
 
 ImproveRunSpec ImproveView::SpecOf(ViewHost& host) const {
@@ -477,6 +517,7 @@ void ImproveView::DrawCanvas(ViewHost& host) {
                            (m_shown->run.spec.reward_labels ? ", labels" : ", no labels") + " \u00B7 " + m_shown->status;
     ui::HeaderLine(Title(), detail, 0.0f);
     DrawRunControls(host);
+    DrawStaleNote(StaleReason(host), "Start (F5) runs the inspector's settings", Name() + "/stale");
     // The live episode, or the last one.
     const std::vector<EpisodeRecord>& episodes = ShownEpisodes();
     if (m_live.on) {

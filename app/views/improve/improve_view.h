@@ -92,6 +92,7 @@ public:
     std::string TextToDraw() const override;
     void Predict(ViewHost& host) override { Start(host); }
     void CancelRunning() override { Stop(); }
+    std::string OwnModel() const override { return m_params.model; }
     std::vector<Shortcut> Shortcuts() const override {
         return {{"F5, Ctrl+Enter", "start the run"}, {"Esc", "stop it (the store keeps the episodes done)"}};
     }
@@ -125,6 +126,10 @@ public:
     const std::string& Prompt();  // the prompt the loop sends next (the prompt pane's)
     const std::vector<int>& PromptLayout();  // its lines' entry ids, top first
     int ShownTrial() const { return m_trial; }
+    // What the inspector (and the model panel) would run differently from the run
+    // shown ("" when nothing, while it runs, or with no run): "episodes 20 (now 30),
+    // ordering descending (now ascending)".
+    std::string StaleReason(ViewHost& host) const;
 
 protected:
     explicit ImproveView(ImproveTask task);
