@@ -14,6 +14,7 @@
 #include "app/workbench.h"
 #include "widgets/item_registry.h"
 #include "widgets/splitter.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 namespace {
@@ -140,7 +141,7 @@ void Workbench::DrawPopups() {
             ImGui::SameLine();
             if (ImGui::RadioButton(split, m_folder_split == split)) m_folder_split = split;
         }
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("For the ARC corpus's folders: training/ and evaluation/ inside the folder");
+        if (ImGui::IsItemHovered()) widgets::Tooltip("For the ARC corpus's folders: training/ and evaluation/ inside the folder");
         open = ImGui::Button("Open") || open;
         widgets::RecordItem("folder/open");
         ImGui::SameLine();

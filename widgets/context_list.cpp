@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm::widgets {
 
@@ -23,7 +24,7 @@ bool SortButton(const char* label, const char* tooltip, bool active, const std::
     const bool pressed = ImGui::SmallButton(label);
     if (active) ImGui::PopStyleColor();
     RecordItem(record);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
+    if (ImGui::IsItemHovered()) widgets::Tooltip("%s", tooltip);
     return pressed;
 }
 
@@ -74,7 +75,7 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
         if (ImGui::Checkbox("Labels", &labels)) edit.labels = labels;
         RecordItem(Name(id, "labels"));
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Write each line's %s before it (\"52: ...\"); off: the bare trajectories", options.value_name);
+            widgets::Tooltip("Write each line's %s before it (\"52: ...\"); off: the bare trajectories", options.value_name);
     }
 
     // ---- the rows
@@ -143,7 +144,7 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
                 edit.included = included;
             }
             RecordItem(Name(id, "include/") + std::to_string(i));
-            if (ImGui::IsItemHovered()) ImGui::SetTooltip(included ? "In the prompt: untick to leave it out" : "Left out: tick to include it");
+            if (ImGui::IsItemHovered()) widgets::Tooltip(included ? "In the prompt: untick to leave it out" : "Left out: tick to include it");
             ImGui::SameLine();
             ImGui::SetCursorPosY(ImGui::GetCursorPosY() - (row_h - ImGui::GetFrameHeight()) * 0.5f);
             const ImVec2 row_min = ImGui::GetCursorScreenPos();
@@ -217,7 +218,7 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
                                   ImVec2(row_min.x + col_value + value_w, ty + line * 0.55f), kDim);
             }
             if (hovered && !ImGui::IsMouseDragging(ImGuiMouseButton_Left))
-                ImGui::SetTooltip("%s: %s %g, %d %s, %d tokens%s\nDrag to move it; the top line comes first in the prompt",
+                widgets::Tooltip("%s: %s %g, %d %s, %d tokens%s\nDrag to move it; the top line comes first in the prompt",
                                   e.label.c_str(), options.value_name, e.value, e.length, options.length_name, e.tokens,
                                   !e.included ? " (left out)" : !e.kept ? " (did not fit the budget)" : "");
             ImGui::PopID();
@@ -246,7 +247,7 @@ ContextEdit ContextList(const char* id, const std::vector<ContextEntry>& entries
         const bool over = options.used > options.budget;
         draw->AddRectFilled(at, ImVec2(at.x + width, at.y + bar_h), IM_COL32(255, 255, 255, 24), 3.0f);
         draw->AddRectFilled(at, ImVec2(at.x + width * fraction, at.y + bar_h), over ? kOver : kBar, 3.0f);
-        if (ImGui::IsItemHovered() && options.counter) ImGui::SetTooltip("Tokens counted by %s", options.counter);
+        if (ImGui::IsItemHovered() && options.counter) widgets::Tooltip("Tokens counted by %s", options.counter);
         ImGui::Text("%d / %d tokens", options.used, options.budget);
         if (left_out > 0 || excluded > 0) {
             ImGui::SameLine();

@@ -1,4 +1,5 @@
 #include "widgets/grid_world_draw.h"
+#include "widgets/tooltip.h"
 
 #include <algorithm>
 #include <cmath>
@@ -106,7 +107,7 @@ GridWorldHover DrawGridWorld(const char* id, const GridWorldView& view, ImVec2 s
             hover.cell = {x, y};
             const ImVec2 a = cell_min(x, y);
             draw->AddRect(a, ImVec2(a.x + cell + 1.0f, a.y + cell + 1.0f), IM_COL32(255, 255, 255, 200), 0.0f, 0, 1.5f);
-            ImGui::SetTooltip("(%d, %d)%s\nreturn if an episode ends here: %d", x, y,
+            widgets::Tooltip("(%d, %d)%s\nreturn if an episode ends here: %d", x, y,
                               GridPosition{x, y} == view.goal ? " goal" : GridPosition{x, y} == GridWorld::kStart ? " start" : "",
                               GridReturn({x, y}, view.goal));
         }

@@ -19,6 +19,7 @@
 #include "app/workbench.h"
 #include "tasks/model/builtin_models.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -216,7 +217,7 @@ void DrawModelSettings(Workbench& wb) {
     if (ImGui::InputInt("logprobs", &m.logprobs)) m.logprobs = std::clamp(m.logprobs, 0, 20);
     widgets::RecordItem("model/logprobs");
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Top-k log probabilities per answer token. Above 0, the prediction can show\n"
+        widgets::Tooltip("Top-k log probabilities per answer token. Above 0, the prediction can show\n"
                           "each cell's confidence (where the model reports them; builtin:ngram does).");
     int seed = static_cast<int>(m.seed);
     ImGui::SetNextItemWidth(-90);

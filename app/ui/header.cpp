@@ -4,37 +4,23 @@
 
 #include <imgui.h>
 
+#include "app/ui/text.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm::ui {
 
-namespace {
-
-// `text` cut with "…" to fit `room` pixels (at a UTF-8 character boundary).
-std::string Fit(const std::string& text, float room) {
-    if (ImGui::CalcTextSize(text.c_str()).x <= room) return text;
-    const std::string ellipsis = "\u2026";
-    std::string cut = text;
-    while (!cut.empty() && ImGui::CalcTextSize((cut + ellipsis).c_str()).x > room) {
-        cut.pop_back();
-        while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
-    }
-    return cut.empty() ? std::string() : cut + ellipsis;
-}
-
-}  // namespace
-
 void HeaderLine(const std::string& title, const std::string& detail, float reserve) {
     const float right = ImGui::GetCursorPosX() + ImGui::GetContentRegionAvail().x - reserve - 12.0f;
-    const std::string shown_title = Fit(title, right - ImGui::GetCursorPosX());
+    const std::string shown_title = FitText(title, right - ImGui::GetCursorPosX());
     ImGui::TextUnformatted(shown_title.empty() ? " " : shown_title.c_str());
-    if (ImGui::IsItemHovered() && shown_title != title) ImGui::SetTooltip("%s", title.c_str());
+    if (ImGui::IsItemHovered() && shown_title != title) widgets::Tooltip("%s", title.c_str());
     if (detail.empty() || shown_title != title) return;
     ImGui::SameLine();
-    const std::string text = Fit(detail, right - ImGui::GetCursorPosX());
+    const std::string text = FitText(detail, right - ImGui::GetCursorPosX());
     if (text.empty()) return;
     ImGui::TextDisabled("%s", text.c_str());
-    if (ImGui::IsItemHovered() && text != detail) ImGui::SetTooltip("%s", detail.c_str());
+    if (ImGui::IsItemHovered() && text != detail) widgets::Tooltip("%s", detail.c_str());
 }
 
 bool RunButton(const char* record_as, bool running, bool* cancel, const char* label) {

@@ -21,6 +21,7 @@
 #include "tasks/model/builtin_identity.h"
 #include "tasks/model/builtin_models.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm::complete_ui {
 
@@ -115,7 +116,7 @@ bool TrialSettings(CompletionSettings& s) {
         changed = true;
     }
     changed |= ui::IntField("DTW band", s.dtw.band, -1, 1000000);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Sakoe-Chiba half-width in steps; -1 = no band");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("Sakoe-Chiba half-width in steps; -1 = no band");
     return changed;
 }
 
@@ -137,7 +138,7 @@ bool FormatSettings(FormatEdit& edit, CompletionSettings& s, int dims) {
     ImGui::SetCursorPosX(ui::LabelColumn());
     if (ImGui::Checkbox("spaced digits", &spaced)) typed = true;
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("LLMTime style: write 123 as \"1 2 3\" so that every digit is its own token");
+        widgets::Tooltip("LLMTime style: write 123 as \"1 2 3\" so that every digit is its own token");
     if (typed) {
         SeriesFormat f;
         f.step_separator = Unescaped(edit.step_separator);
@@ -267,7 +268,7 @@ void TrialTable(const char* id, const std::vector<TrialResult>& trials, const st
             ImGui::TableNextColumn();
             if (in_process) {
                 ImGui::TextDisabled("-");
-                if (ImGui::IsItemHovered()) ImGui::SetTooltip("an in-process baseline: no request was timed");
+                if (ImGui::IsItemHovered()) widgets::Tooltip("an in-process baseline: no request was timed");
             } else {
                 ImGui::Text("%.1f", t.completion.latency_ms);
             }

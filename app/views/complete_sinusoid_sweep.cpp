@@ -3,6 +3,7 @@
 // Index: construction and runs | navigator | canvas | inspector | prompt pane |
 // scene state
 #include "app/views/complete_sinusoid_sweep.h"
+#include "app/ui/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -220,9 +221,9 @@ void SinusoidSweepView::DrawNavigator(ViewHost&) {
         ImGui::TextDisabled("CELLS");
         for (size_t i = 0; i < m_cells.size(); ++i) {
             char label[128];
-            std::snprintf(label, sizeof label, "%s, %g period%s##cell%zu", m_cells[i].model.c_str(), m_cells[i].periods,
-                          m_cells[i].periods == 1 ? "" : "s", i);
-            if (ImGui::Selectable(label, m_selected_cell == static_cast<int>(i))) {
+            std::snprintf(label, sizeof label, "%s, %g period%s", m_cells[i].model.c_str(), m_cells[i].periods,
+                          m_cells[i].periods == 1 ? "" : "s");
+            if (ui::FittedSelectable(label, "cell" + std::to_string(i), m_selected_cell == static_cast<int>(i))) {
                 m_selected_cell = static_cast<int>(i);
                 m_selected_trial = -1;
             }

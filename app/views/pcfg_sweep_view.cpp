@@ -3,6 +3,7 @@
 // Index: parameters | runs (start, resume, poll, store) | navigator | canvas |
 // inspector | prompt pane | scene state
 #include "app/views/pcfg_sweep_view.h"
+#include "app/ui/text.h"
 
 #include <algorithm>
 #include <charconv>
@@ -28,6 +29,7 @@
 #include "tasks/model/builtin_pcfg_search.h"
 #include "widgets/item_registry.h"
 #include "widgets/plot.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -365,7 +367,7 @@ void PcfgSweepView::DrawNavigator(ViewHost& host) {
     ImGui::SameLine();
     if (ImGui::SmallButton("Reload")) ReloadStoredRuns(host);
     widgets::RecordItem("pcfg-sweep/reload");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("read the PCFG runs of the experiment store again");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("read the PCFG runs of the experiment store again");
     if (m_runs.empty()) {
         ImGui::PushTextWrapPos(0);
         ImGui::TextDisabled("No PCFG run yet: press Run sweep (F5).");
@@ -381,14 +383,14 @@ void PcfgSweepView::DrawNavigator(ViewHost& host) {
         std::string label = (averages.empty() ? std::string("-") : Percent(MeanOf(averages))) + "  " + RunTitle(s);
         if (index == m_compare) label = "[B] " + label;
         else if (index == m_primary && m_compare >= 0) label = "[A] " + label;
-        if (ImGui::Selectable((label + "##run" + std::to_string(i)).c_str(), index == m_primary || index == m_compare)) {
+        if (ui::FittedSelectable(label, "run" + std::to_string(i), index == m_primary || index == m_compare)) {
             if (ImGui::GetIO().KeyCtrl) Select(m_primary, index == m_compare ? -1 : index);
             else Select(index, m_compare == index ? -1 : m_compare);
         }
         widgets::RecordItem("pcfg-sweep/run/" + std::to_string(i));
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("%s\n%s\n%s, %s tasks a cell, %d examples, seed %llu\nclick: show  Ctrl+click: compare  right-click: more",
-                              s.stored ? ("run " + s.run->run.id + ", " + s.run->run.created_at).c_str() : "scene run",
+            widgets::Tooltip("%s\n%s\n%s\n%s, %s tasks a cell, %d examples, seed %llu\nclick: show  Ctrl+click: compare  right-click: more",
+                              label.c_str(), s.stored ? ("run " + s.run->run.id + ", " + s.run->run.created_at).c_str() : "scene run",
                               RunState(s).c_str(), PcfgAlphabetsLabel(s.run->spec.alphabets).c_str(),
                               WithCommas(s.run->spec.grid.tasks_per_cell).c_str(), s.run->spec.grid.task.examples,
                               static_cast<unsigned long long>(s.run->spec.grid.first_seed));
@@ -566,7 +568,7 @@ void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float 
     else if (averages.size() == 1) ImGui::Text("average %.1f%%", averages[0]);
     else ImGui::Text("average %s%%", FormatMeanSd(averages).c_str());
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("the mean of the cells' solve rates, as the paper's tables%s",
+        widgets::Tooltip("the mean of the cells' solve rates, as the paper's tables%s",
                           averages.size() > 1 ? "; \u00B1 the sample sd over the alphabets" : "");
     ImGui::SameLine();
     if (ImGui::SmallButton((std::string("Copy") + id).c_str())) {
@@ -576,7 +578,7 @@ void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float 
         host.SetStatus("copied the table to the clipboard: " + std::to_string(text.size()) + " characters");
     }
     widgets::RecordItem(std::string("pcfg-sweep/copy/") + (index == m_primary ? "A" : "B"));
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the table as text, in the layout of `gpm eval pcfg`");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("the table as text, in the layout of `gpm eval pcfg`");
 
     // Heatmap: k down, w across, the mean over alphabets.
     const size_t rows = spec.grid.ks.size(), cols = spec.grid.ws.size();
@@ -657,12 +659,12 @@ void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float 
                     else std::snprintf(shown, sizeof shown, "%.0f\u00B1%.0f", MeanOf(rates), SampleSd(rates));
                     ImGui::TextUnformatted(shown);
                     if (ImGui::IsItemHovered())
-                        ImGui::SetTooltip("k %d, w %d: %s%% over %zu alphabets", k, w, full.c_str(), rates.size());
+                        widgets::Tooltip("k %d, w %d: %s%% over %zu alphabets", k, w, full.c_str(), rates.size());
                 } else {
                     const PcfgCellSummary* cell = s.summaries[0].Find(k, w);
                     ImGui::Text("%d/%d", cell->correct, cell->tasks);
                     if (ImGui::IsItemHovered())
-                        ImGui::SetTooltip("k %d, w %d: %d of %d solved\n%d could not be decoded, %d model errors%s", k, w,
+                        widgets::Tooltip("k %d, w %d: %d of %d solved\n%d could not be decoded, %d model errors%s", k, w,
                                           cell->correct, cell->tasks, cell->decode_errors, cell->model_errors,
                                           cell->no_answer ? ("\n" + std::to_string(cell->no_answer) + " without a program found").c_str() : "");
                 }
@@ -671,7 +673,7 @@ void PcfgSweepView::DrawRunColumn(ViewHost& host, int index, float width, float 
         ImGui::EndTable();
         widgets::RecordItem(std::string("pcfg-sweep/table/") + (index == m_primary ? "A" : "B"));
         if (spread && ImGui::IsItemHovered() && !ImGui::IsAnyItemHovered())
-            ImGui::SetTooltip(narrow ? "the mean over the alphabets; hover a cell for \u00B1 sd"
+            widgets::Tooltip(narrow ? "the mean over the alphabets; hover a cell for \u00B1 sd"
                                      : "mean \u00B1 sd over the alphabets");
     }
     ImGui::EndChild();
@@ -854,7 +856,7 @@ void PcfgSweepView::DrawCellTasks(ViewHost& host) {
             host.OpenView("pcfg", selection);
     }
     widgets::RecordItem("pcfg-sweep/open_task");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("this task in the PCFG view: the program as a tree, chips, F5 asks again");
     ImGui::TextDisabled("PROGRAM");
     ui::MonoText(host, r->program);
     ImGui::TextDisabled("PROMPT");

@@ -21,6 +21,7 @@
 #include "tasks/prompt/alphabet_presets.h"
 #include "widgets/arc_palette.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -507,11 +508,11 @@ namespace {
 
 bool IntRow(const char* label, int& value, const char* record, const char* help) {
     ui::FieldLabel(label);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", help);
+    if (ImGui::IsItemHovered()) widgets::Tooltip("%s", help);
     ImGui::PushID(label);
     const bool changed = ImGui::InputInt("##v", &value);
     widgets::RecordItem(record);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", help);
+    if (ImGui::IsItemHovered()) widgets::Tooltip("%s", help);
     ImGui::PopID();
     return changed;
 }
@@ -615,7 +616,7 @@ void PcfgView::DrawPromptPane(ViewHost& host) {
     ImGui::PushTextWrapPos(0);
     ImGui::TextColored(good ? kGreen : kRed, "%s", verdict.c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("exact match with the program's output, length included");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("exact match with the program's output, length included");
     // Two items, so that a narrow pane moves the time to its own line instead of
     // wrapping it at its decimal point.
     ImGui::TextDisabled("finish %s", r.completion.finish_reason.empty() ? "-" : r.completion.finish_reason.c_str());

@@ -1,6 +1,8 @@
 // The workbench driven through injected input, offscreen.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +10,10 @@
 #include <fstream>
 #include <string>
 
+#include <imgui_internal.h>
+
 #include "app/ui/keys.h"
+#include "app/ui/text.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_state.h"
 #include "app/sources/tokenizer_source.h"
@@ -370,4 +375,32 @@ TEST_CASE("a tokenizer file in place of an encoding name counts the same") {
     ui.Arc().State().tokens.encoding = "/no/such/tokenizer.json";
     ui.Frame();
     CHECK_FALSE(ui.Arc().Budget().Error().empty());
+}
+
+TEST_CASE("in a small window a long task name ends in an ellipsis and its tooltip wraps inside the window") {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("gpm-long-names-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string id = "a_task_whose_file_name_is_much_longer_than_any_navigator_shows_in_a_small_window_"
+                           "of_the_workbench_and_then_some_more_characters";
+    std::filesystem::copy_file(gpm::testing::DemoDir() + "/corners.json", dir / (id + ".json"),
+                               std::filesystem::copy_options::overwrite_existing);
+    UiDriver ui({}, {640, 400});
+    REQUIRE(ui.Arc().OpenTaskFolder(*ui.wb, dir.string(), "all").empty());
+    ui.Frame();
+    ui.IO().MousePos = ui.Where("nav/task/" + id);
+    for (int i = 0; i < 3; ++i) ui.Frame();  // hovered long enough for the tooltip
+    ImGuiWindow* tooltip = ImGui::FindWindowByName("##Tooltip_00");
+    REQUIRE(tooltip);
+    CHECK(tooltip->Active);
+    CHECK(tooltip->Pos.x >= 0);
+    CHECK(tooltip->Pos.x + tooltip->Size.x <= 640.0f);
+    // Wrapped at about 32 characters of the font (widgets/tooltip.h), not one long line.
+    CHECK(tooltip->Size.x <= ImGui::GetFontSize() * 32.0f + 2.0f * ImGui::GetStyle().WindowPadding.x + 1.0f);
+    CHECK(tooltip->Size.y > 2.0f * ImGui::GetFontSize());
+
+    CHECK(gpm::ui::FitText(id, 120.0f).find("\u2026") != std::string::npos);
+    CHECK(ImGui::CalcTextSize(gpm::ui::FitText(id, 120.0f).c_str()).x <= 120.0f);
+    CHECK(gpm::ui::FitText("short", 120.0f) == "short");
+    CHECK(gpm::ui::FitText("one long first line of text\nok", 60.0f).find("\u2026\nok") != std::string::npos);
+    std::filesystem::remove_all(dir);
 }

@@ -18,6 +18,7 @@
 #include "widgets/arc_palette.h"
 #include "widgets/grid_view.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 namespace {
@@ -87,7 +88,7 @@ void AnswerToolbar(ArcView& arc, ViewHost& host, GridEditor& editor, const Grid&
         const ImVec2 p = ImGui::GetCursorScreenPos();
         if (ImGui::InvisibleButton("##colour", ImVec2(side, side))) h.colour = static_cast<std::uint8_t>(c);
         widgets::RecordItem("arc/answer/colour/" + std::to_string(c));
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%d: %s", c, widgets::ArcColourName(c));
+        if (ImGui::IsItemHovered()) widgets::Tooltip("%d: %s", c, widgets::ArcColourName(c));
         ImDrawList* draw = ImGui::GetWindowDrawList();
         draw->AddRectFilled(p, ImVec2(p.x + side, p.y + side), widgets::ArcColour(c));
         if (h.colour == c) {
@@ -132,7 +133,7 @@ void AnswerToolbar(ArcView& arc, ViewHost& host, GridEditor& editor, const Grid&
         if (const std::string error = arc.SubmitHumanAnswer(host); !error.empty()) host.SetError(error);
     widgets::RecordItem("arc/answer/submit");
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Scores your answers like a model's and stores them as a run of the model \"human\"\n"
+        widgets::Tooltip("Scores your answers like a model's and stores them as a run of the model \"human\"\n"
                           "(gpm runs list shows it next to the models' runs)");
     ImGui::SameLine();
     if (ImGui::Button("Stop")) arc.SetAnswering(false);
@@ -198,7 +199,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     if (!arc.Answering() && ImGui::Button("Answer yourself")) arc.SetAnswering(true);
     widgets::RecordItem("arc/answer");
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Paint the answer yourself, scored and stored like a model's (as the model \"human\")");
+        widgets::Tooltip("Paint the answer yourself, scored and stored like a model's (as the model \"human\")");
     ImGui::SameLine();
     if (test.output) {
         if (ImGui::Checkbox("Show answer (T)", &s.show_truth)) {}
@@ -211,7 +212,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
         ImGui::Checkbox("Confidence", &s.show_confidence);
         widgets::RecordItem("arc/show_confidence");
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Veil each predicted cell by how unsure the model was of it:\n"
+            widgets::Tooltip("Veil each predicted cell by how unsure the model was of it:\n"
                               "exp(sum of the logprobs of the tokens that wrote the cell)");
     }
 
@@ -250,7 +251,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
             ImGui::SameLine();
             ImGui::TextDisabled("%.0f%% sure", 100 * mean);
             if (ImGui::IsItemHovered())
-                ImGui::SetTooltip("mean confidence %.1f%%; least sure: row %d, col %d at %.1f%%", 100 * mean,
+                widgets::Tooltip("mean confidence %.1f%%; least sure: row %d, col %d at %.1f%%", 100 * mean,
                                   at / tr->prediction->cols, at % tr->prediction->cols, 100 * *lowest);
         }
         widgets::DrawGrid("prediction", *tr->prediction, box, pred_options);
@@ -368,7 +369,7 @@ void DrawArcCanvas(ArcView& arc, ViewHost& host) {
         ImGui::SameLine();
         ImGui::TextColored(kMergeColour, "%s marked cells share or split tokens (%s)", symbols::kWarning,
                            marks->encoding.c_str());
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", marks->explanation.c_str());
+        if (ImGui::IsItemHovered()) widgets::Tooltip("%s", marks->explanation.c_str());
     }
     for (size_t k = 0; k < order.size(); ++k) {
         const ArcPair& pair = task->train[static_cast<size_t>(order[k])];

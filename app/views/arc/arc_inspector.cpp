@@ -19,6 +19,7 @@
 #include "widgets/glyph_check.h"
 #include "widgets/grid_view.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 namespace {
@@ -44,7 +45,7 @@ void FormatSection(ArcView& arc, ViewHost& host) {
     if (ImGui::BeginCombo("##format", s.format.c_str())) {
         for (const GridFormat& f : GridFormats()) {
             if (ImGui::Selectable(f.name.c_str(), f.name == s.format)) s.format = f.name;
-            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.description.c_str());
+            if (ImGui::IsItemHovered()) widgets::Tooltip("%s", f.description.c_str());
         }
         ImGui::EndCombo();
     }
@@ -86,11 +87,11 @@ void AlphabetPresets(ArcView& arc, ViewHost& host) {
         ImGui::EndCombo();
     }
     widgets::RecordItem("inspector/alphabet_preset");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("paper: the paper's words {0: offence, 1: Subject, ..., 9: Chromebook}");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("paper: the paper's words {0: offence, 1: Subject, ..., 9: Chromebook}");
     ImGui::SameLine();
     if (ImGui::Button("Random")) apply("random:" + std::to_string(random_seed));
     widgets::RecordItem("inspector/alphabet_random");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ten words of the dictionary drawn with this seed (the same on every machine)");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("Ten words of the dictionary drawn with this seed (the same on every machine)");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
     if (ImGui::InputInt("##random_seed", &random_seed)) random_seed = std::max(0, random_seed);
@@ -133,7 +134,7 @@ void AlphabetSection(ArcView& arc, ViewHost& host) {
             ImGui::SameLine();
             ImGui::AlignTextToFramePadding();
             ImGui::Text("%d", i);
-            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", widgets::ArcColourName(i));
+            if (ImGui::IsItemHovered()) widgets::Tooltip("%s", widgets::ArcColourName(i));
             ImGui::TableNextColumn();
             ImGui::SetNextItemWidth(-1);
             std::string& buffer = arc.Panels().alphabet_edit[static_cast<size_t>(i)];
@@ -147,14 +148,14 @@ void AlphabetSection(ArcView& arc, ViewHost& host) {
                 const auto& cost = marks->symbols[static_cast<size_t>(i)];
                 if (cost.cells == 0) {
                     ImGui::TextDisabled("-");
-                    if (ImGui::IsItemHovered()) ImGui::SetTooltip("not in this prompt");
+                    if (ImGui::IsItemHovered()) widgets::Tooltip("not in this prompt");
                 } else if (cost.flagged == 0) {
                     ImGui::TextDisabled("1 tok");
-                    if (ImGui::IsItemHovered()) ImGui::SetTooltip("one token for each of its %d cells (%s)", cost.cells, marks->encoding.c_str());
+                    if (ImGui::IsItemHovered()) widgets::Tooltip("one token for each of its %d cells (%s)", cost.cells, marks->encoding.c_str());
                 } else {
                     ImGui::TextColored(kAmber, cost.max_tokens > 1 ? "%d tok" : "joins", cost.max_tokens);
                     if (ImGui::IsItemHovered())
-                        ImGui::SetTooltip("%d of its %d cells share a token with other cells or take several tokens\n"
+                        widgets::Tooltip("%d of its %d cells share a token with other cells or take several tokens\n"
                                           "(up to %d) under %s: the model does not see this symbol on its own",
                                           cost.flagged, cost.cells, cost.max_tokens, marks->encoding.c_str());
                 }
@@ -163,7 +164,7 @@ void AlphabetSection(ArcView& arc, ViewHost& host) {
             const std::string undrawable = widgets::UndrawableMessage(buffer);
             if (!undrawable.empty()) {
                 ImGui::TextColored(kAmber, "%s", symbols::kWarning);
-                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", undrawable.c_str());
+                if (ImGui::IsItemHovered()) widgets::Tooltip("%s", undrawable.c_str());
             } else {
                 ImGui::TextDisabled(" ");
             }

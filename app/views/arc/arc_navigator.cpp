@@ -9,12 +9,14 @@
 #include <imgui_stdlib.h>
 
 #include "app/models/context_budget.h"
+#include "app/ui/text.h"
 #include "app/views/arc/arc_panels.h"
 #include "app/views/arc/arc_view.h"
 #include "app/ui/colours.h"
 #include "app/ui/symbols.h"
 #include "tasks/core/number_text.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 namespace {
@@ -41,7 +43,7 @@ void DrawBudgetLine(ArcView& arc, ViewHost& host) {
         if (over > 0) ImGui::TextColored(kOverColour, "%d over budget: %s", over, limits.c_str());
         else ImGui::TextDisabled("all fit: %s", limits.c_str());
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Prompt tokens per task (%s, every example, first test input) against the context\n"
+            widgets::Tooltip("Prompt tokens per task (%s, every example, first test input) against the context\n"
                               "length with room left for the answer; set both in the model panel.\n"
                               "Filter \"over\" or \"fits\" to list them.", budget.Counted().encoding.c_str());
     }
@@ -74,7 +76,7 @@ void DrawRunLine(ArcView& arc, ViewHost& host) {
     const bool open = ImGui::BeginCombo("##run", label.c_str(), ImGuiComboFlags_HeightLarge);
     widgets::RecordItem("nav/run");
     if (!open && ImGui::IsItemHovered())
-        ImGui::SetTooltip("The ticks and crosses, the counts and the solved/failed filters come from this run\n"
+        widgets::Tooltip("The ticks and crosses, the counts and the solved/failed filters come from this run\n"
                           "alone (the experiment store keeps every run); choose another to compare.");
     if (!open) return;
     auto& runs = arc.Panels().runs;
@@ -99,7 +101,7 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
     ImGui::TextDisabled("ARC TASKS");
     ImGui::SameLine();
     ImGui::TextDisabled("(%s)", arc.Source().label.c_str());
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", arc.Source().path.c_str());
+    if (ImGui::IsItemHovered()) widgets::Tooltip("%s", arc.Source().path.c_str());
     ImGui::SetNextItemWidth(-1);
     ImGui::InputTextWithHint("##filter", arc.BudgetShown() ? "filter: id, split, solved, failed, over" : "filter: id, split, solved, failed", &s.filter);
     widgets::RecordItem("nav/filter");
@@ -127,14 +129,14 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
         ImGui::SameLine();
         ImGui::TextColored(kOverColour, "%s %d not sent", symbols::kWarning, not_sent);
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Their prompts leave less than the answer room in the model's context: they were\n"
+            widgets::Tooltip("Their prompts leave less than the answer room in the model's context: they were\n"
                               "stored as not sent (over_context), neither right nor wrong.");
     }
     if (truncated > 0) {
         ImGui::SameLine();
         ImGui::TextColored(kRed, "%s %d truncated", symbols::kWarning, truncated);
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("The server read fewer prompt tokens than these prompts have (it cut them to fit its\n"
+            widgets::Tooltip("The server read fewer prompt tokens than these prompts have (it cut them to fit its\n"
                               "context): their answers are neither right nor wrong. Give the server a larger context.");
     }
     const bool budget = arc.BudgetShown();
@@ -160,7 +162,7 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
         if (ImGui::Button(label, ImVec2(-1, 0))) arc.StartEvaluateFiltered(host);
         widgets::RecordItem("nav/evaluate");
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Run %s on every task shown (Ctrl+E), storing each answer in the experiment store;\nEsc cancels, Run > Resume the last ARC run continues", host.PanelModel().name.c_str());
+            widgets::Tooltip("Run %s on every task shown (Ctrl+E), storing each answer in the experiment store;\nEsc cancels, Run > Resume the last ARC run continues", host.PanelModel().name.c_str());
     }
 
     ImGui::BeginChild("##tasks", ImVec2(0, 0), false);
@@ -186,11 +188,16 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
             DrawMark(arc.RunResultFor(task.id));
             ImGui::SameLine();
             const bool selected = index == arc.SelectedTaskIndex();
-            if (ImGui::Selectable(task.id.c_str(), selected)) {
+            // A long file name is cut before the token count and the split at the right.
+            const float right_w = (task.split.empty() ? 0.0f : ImGui::CalcTextSize("train").x + 8.0f) +
+                                  (budget ? ImGui::CalcTextSize("00,000").x + 8.0f : 0.0f);
+            const std::string id_shown = ui::FitText(task.id, ImGui::GetContentRegionAvail().x - right_w);
+            if (ImGui::Selectable((id_shown + "##task").c_str(), selected)) {
                 arc.SelectTask(index);
                 arc.Panels().scroll_to_selected = false;  // it was clicked, so it is in view
             }
             widgets::RecordItem("nav/task/" + task.id);
+            if (id_shown != task.id && ImGui::IsItemHovered()) widgets::Tooltip("%s", task.id.c_str());
             const float split_w = task.split.empty() ? 0.0f : ImGui::CalcTextSize("train").x + 8.0f;
             if (budget) {
                 if (const auto tokens = arc.Budget().Tokens(static_cast<size_t>(index)); tokens && *tokens >= 0) {
@@ -199,7 +206,7 @@ void DrawArcNavigator(ArcView& arc, ViewHost& host) {
                     if (arc.Budget().Over(static_cast<size_t>(index))) ImGui::TextColored(kOverColour, "%s", count.c_str());
                     else ImGui::TextDisabled("%s", count.c_str());
                     if (ImGui::IsItemHovered())
-                        ImGui::SetTooltip("%s prompt tokens (%s, first test input)%s", count.c_str(),
+                        widgets::Tooltip("%s prompt tokens (%s, first test input)%s", count.c_str(),
                                           arc.Budget().Counted().encoding.c_str(),
                                           arc.Budget().Over(static_cast<size_t>(index)) ? ": too long for the context with room for the answer" : "");
                 }

@@ -26,6 +26,7 @@
 #include "tasks/prompt/merge_check_prompt.h"
 #include "widgets/item_registry.h"
 #include "widgets/token_strip.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 namespace {
@@ -200,7 +201,7 @@ void DrawTokenView(ArcView& arc, ViewHost& host, const std::string& prompt) {
         ImGui::EndCombo();
     }
     widgets::RecordItem("prompt/encoding");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Encoding: p50k_base is text-davinci-003's, cl100k_base gpt-4's");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("Encoding: p50k_base is text-davinci-003's, cl100k_base gpt-4's");
     if (!view.tokenizer) {
         // One short line that says what to do; the whole message (where gpm looked) on hover.
         ImGui::SameLine();
@@ -226,7 +227,7 @@ void DrawTokenView(ArcView& arc, ViewHost& host, const std::string& prompt) {
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 4.0f);
     if (ImGui::InputInt("##context", &context_setting, 0, 0)) host.SetContextLength(context_setting);
     widgets::RecordItem("prompt/context");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Context length in tokens (4097 for text-davinci-003)");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("Context length in tokens (4097 for text-davinci-003)");
     ImGui::SameLine();
     if (count <= context) ImGui::TextDisabled("tokens, %s left", WithCommas(context - count).c_str());
     else ImGui::TextColored(kRed, "tokens, %s over", WithCommas(count - context).c_str());
@@ -272,8 +273,8 @@ void DrawArcPromptPane(ArcView& arc, ViewHost& host) {
     ImGui::Checkbox(installed ? "Tokens" : "Tokens (not installed)", &show_tokens);
     widgets::RecordItem("prompt/tokens");
     if (ImGui::IsItemHovered()) {
-        if (installed) ImGui::SetTooltip("Show the prompt as the tokens a BPE encoding makes of it");
-        else ImGui::SetTooltip("%s", TokenizerInstallHint().c_str());
+        if (installed) widgets::Tooltip("Show the prompt as the tokens a BPE encoding makes of it");
+        else widgets::Tooltip("%s", TokenizerInstallHint().c_str());
     }
     if (!show_tokens) {  // the token view has a count line of its own
         ImGui::SameLine();

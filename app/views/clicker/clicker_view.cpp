@@ -23,6 +23,7 @@
 #include "tasks/improve/clicker_rewarder.h"
 #include "tasks/improve/clicker_run.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -287,10 +288,12 @@ void ClickerView::DrawNavigator(ViewHost& host) {
     for (const RunListing& r : m_runs) {
         const bool current = r.run.id == m_run_id;
         const int done = current ? static_cast<int>(m_stored) : r.stats.done;
-        const std::string label = r.run.id + "\n  " + std::to_string(done) + " tuples, " + r.run.source + "##" + r.run.id;
-        if (ImGui::Selectable(label.c_str(), current) && !current) Reopen(host, r.run.id);
+        const std::string label = r.run.id + "\n  " + std::to_string(done) + " tuples, " + r.run.source;
+        if (ui::FittedSelectable(label, r.run.id, current) && !current) Reopen(host, r.run.id);
         widgets::RecordItem("clicker/run/" + r.run.id);
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s, %s: click to reopen and continue", r.run.model.c_str(), r.run.created_at.c_str());
+        if (ImGui::IsItemHovered())
+            widgets::Tooltip("%s\n%s, %s: click to reopen and continue", label.c_str(), r.run.model.c_str(),
+                              r.run.created_at.c_str());
     }
     if (ImGui::SmallButton("Refresh")) m_runs_loaded = false;
 }
@@ -310,7 +313,7 @@ void ClickerView::DrawControls(ViewHost& host) {
     if (ImGui::Button("Reward##clicker_reward", ImVec2(button_w, button_h))) Press("button");
     ImGui::PopStyleColor(4);
     widgets::RecordItem("clicker/reward");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("rewards the most recent move; also Space, PageDown / Right, a gamepad button");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("rewards the most recent move; also Space, PageDown / Right, a gamepad button");
     ImGui::SameLine();
     ImGui::BeginGroup();
     // Which move a press rewards, and how long it can still be rewarded.
@@ -338,7 +341,7 @@ void ClickerView::DrawControls(ViewHost& host) {
     ImGui::SameLine();
     if (ImGui::Button("Reset")) Reset(host);
     widgets::RecordItem("clicker/reset");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("a new run with the inspector's settings");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("a new run with the inspector's settings");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(std::clamp(ImGui::GetContentRegionAvail().x * 0.45f, 60.0f, 140.0f));
     float speed = static_cast<float>(m_settings.speed);
@@ -347,7 +350,7 @@ void ClickerView::DrawControls(ViewHost& host) {
         m_edit.speed = m_settings.speed;
     }
     widgets::RecordItem("clicker/speed");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("speed of the scene clock");
+    if (ImGui::IsItemHovered()) widgets::Tooltip("speed of the scene clock");
     char clock[48];
     std::snprintf(clock, sizeof clock, "scene time %.1f s", loop.Now());
     const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;

@@ -22,6 +22,7 @@
 #include "tasks/model/builtin_models.h"
 #include "widgets/context_list_buffer.h"
 #include "widgets/item_registry.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -445,7 +446,7 @@ const std::vector<std::vector<int>>& ImproveView::RandomBaseline() {
 void ImproveView::DrawNavigator(ViewHost& host) {
     ImGui::TextDisabled("RUNS (%s)", ImproveTaskName(m_task));
     if (m_shown && !m_shown->stored) {
-        ImGui::Selectable(("\u25B6 " + m_shown->Label()).c_str(), true);
+        ui::FittedSelectable("\u25B6 " + m_shown->Label(), "scene-run", true);
         ImGui::TextDisabled("  %s", m_shown->model.c_str());
         return;  // a scene's: the store is not read, so the snapshot does not depend on it
     }
@@ -456,7 +457,7 @@ void ImproveView::DrawNavigator(ViewHost& host) {
     for (const RunListing& r : m_stored_runs) {
         const bool selected = m_shown && m_shown->stored && m_shown->run.run.id == r.run.id;
         const std::string label = "run " + r.run.id + "  " + r.run.model + "  " + r.run.status;
-        if (ImGui::Selectable(label.c_str(), selected)) OpenStored(host, r.run.id);
+        if (ui::FittedSelectable(label, r.run.id, selected)) OpenStored(host, r.run.id);
         if (ImGui::BeginPopupContextItem(("##run" + r.run.id).c_str())) {
             if (r.run.status != kRunFinished && ImGui::MenuItem("Resume")) {
                 OpenStored(host, r.run.id);
@@ -491,7 +492,7 @@ void ImproveView::DrawRunControls(ViewHost& host) {
     ImGui::EndDisabled();
     widgets::RecordItem(Name() + "/step");
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-        ImGui::SetTooltip("one environment step (from idle: starts the run paused)");
+        widgets::Tooltip("one environment step (from idle: starts the run paused)");
     ImGui::SameLine();
     ImGui::BeginDisabled(!running);
     if (ImGui::Button("Stop (Esc)")) Stop();
