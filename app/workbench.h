@@ -119,7 +119,8 @@ private:
     bool m_open_popup = false, m_save_popup = false, m_help_popup = false, m_about_popup = false;
     bool m_png_popup = false, m_results_popup = false, m_folder_popup = false;
     std::string m_folder_split = "all";
-    widgets::FileBrowserState m_browser;
+    widgets::FileBrowserState m_browser;        // File > Open task folder
+    widgets::FileBrowserState m_scene_browser;  // File > Open scene, Save scene as
     std::string m_png_due;  // the export asked for, captured after the next frame
     int m_png_frames = 0;
 

@@ -2,6 +2,7 @@
 // status bar, popups and keyboard shortcuts. One full-window ImGui window (ImGui 1.86
 // has no docking) split by draggable bars whose positions live in AppState.layout.
 #include <algorithm>
+#include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -15,6 +16,7 @@
 #include "widgets/item_registry.h"
 #include "widgets/splitter.h"
 #include "widgets/tooltip.h"
+#include "widgets/file_browser.h"
 
 namespace gpm {
 namespace {
@@ -163,6 +165,10 @@ void Workbench::DrawPopups() {
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
         const bool enter = ImGui::InputText("##export_path", &m_path_input, ImGuiInputTextFlags_EnterReturnsTrue);
         widgets::RecordItem("export/path");
+        ImGui::SameLine();
+        // Picking an existing file is allowed: the export refuses to overwrite an input.
+        widgets::BrowseButton("export", m_path_input,
+                              {.extensions = png ? std::vector<std::string>{".png"} : std::vector<std::string>{".jsonl", ".csv"}});
         const bool ok = ImGui::Button("Export") || enter;
         widgets::RecordItem("export/ok");
         ImGui::SameLine();
@@ -176,16 +182,22 @@ void Workbench::DrawPopups() {
     }
     for (const char* name : {"Open scene", "Save scene as"}) {
         if (ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-            ImGui::TextUnformatted("Path of the scene file (JSON):");
-            ImGui::SetNextItemWidth(480);
-            if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-            const bool enter = ImGui::InputText("##path", &m_path_input, ImGuiInputTextFlags_EnterReturnsTrue);
-            const bool ok = ImGui::Button(name[0] == 'O' ? "Open" : "Save") || enter;
+            ImGui::TextUnformatted(name[0] == 'O' ? "The scene file (JSON) to open:" : "Save the scene as (JSON):");
+            if (ImGui::IsWindowAppearing() && !m_path_input.empty() && m_path_input.ends_with(".json"))
+                m_scene_browser.path = m_path_input;
+            ImGui::BeginChild("##scene_browser", ImVec2(560, 330), false);
+            const bool picked = widgets::DrawFileBrowser("scene", m_scene_browser, {.extensions = {".json"}, .height = 260.0f});
+            ImGui::EndChild();
+            const bool ok = ImGui::Button(name[0] == 'O' ? "Open" : "Save") || picked;
+            widgets::RecordItem("scene/ok");
             ImGui::SameLine();
             if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
-            if (ok && !m_path_input.empty()) {
-                if (name[0] == 'O') OpenSceneFile(m_path_input);
-                else SaveSceneAs(m_path_input);
+            std::error_code ec;
+            const std::string& path = m_scene_browser.path;
+            if (ok && !path.empty() && !std::filesystem::is_directory(path, ec)) {
+                m_path_input = path;
+                if (name[0] == 'O') OpenSceneFile(path);
+                else SaveSceneAs(path);
                 ImGui::CloseCurrentPopup();
             }
             ImGui::EndPopup();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <system_error>
 
 #include <imgui.h>
@@ -81,6 +82,45 @@ bool DrawFileBrowser(const char* id, FileBrowserState& s, const FileBrowserOptio
     }
     if (s.entries.empty() && s.error.empty()) ImGui::TextDisabled("(nothing to show here)");
     ImGui::EndChild();
+    ImGui::PopID();
+    return chosen;
+}
+
+bool BrowseButton(const char* id, std::string& path, const FileBrowserOptions& options) {
+    // One browser state per button (by its ImGui id), kept for the session so that a
+    // second Browse opens where the first one left.
+    static std::map<ImGuiID, FileBrowserState> states;
+    ImGui::PushID(id);
+    FileBrowserState& s = states[ImGui::GetID("state")];
+    if (ImGui::Button("Browse")) {
+        if (!path.empty()) {
+            std::error_code ec;
+            const fs::path given = fs::absolute(path, ec);
+            Open(s, fs::is_directory(given, ec) ? given : given.parent_path());
+            s.path = given.string();
+        }
+        ImGui::OpenPopup("Choose a file");
+    }
+    RecordItem(std::string(id) + "/browse");
+    bool chosen = false;
+    if (ImGui::BeginPopupModal("Choose a file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::BeginChild("##browser", ImVec2(560, options.height + 70.0f), false);
+        bool pick = DrawFileBrowser((std::string(id) + "/browser").c_str(), s, options);
+        ImGui::EndChild();
+        pick = ImGui::Button("Choose") || pick;
+        RecordItem(std::string(id) + "/choose");
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) ImGui::CloseCurrentPopup();
+        std::error_code ec;
+        if (pick && !s.path.empty() && !fs::is_directory(s.path, ec)) {
+            path = s.path;
+            chosen = true;
+            ImGui::CloseCurrentPopup();
+        } else if (pick && fs::is_directory(s.path, ec)) {
+            Open(s, s.path);  // Enter on a folder opens it
+        }
+        ImGui::EndPopup();
+    }
     ImGui::PopID();
     return chosen;
 }

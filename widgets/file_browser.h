@@ -30,4 +30,10 @@ struct FileBrowserOptions {
 // the field, or a double click on a file (a double click on a folder opens it).
 bool DrawFileBrowser(const char* id, FileBrowserState& state, const FileBrowserOptions& options);
 
+// A "Browse" button for a path field (drawn where the caller puts it) that opens the
+// browser in a dialog, at the folder of `path` (or the current directory). True on
+// the frame the user chose a file: `path` holds it. Cancel or Esc changes nothing.
+// Recorded for tests as ID/browse; the dialog's items as ID/browser/...
+bool BrowseButton(const char* id, std::string& path, const FileBrowserOptions& options);
+
 }  // namespace gpm::widgets

@@ -18,6 +18,7 @@
 #include "tasks/core/error.h"
 #include "widgets/item_registry.h"
 #include "widgets/tooltip.h"
+#include "widgets/file_browser.h"
 
 namespace gpm {
 
@@ -125,11 +126,13 @@ void SweepingView::DrawNavigator(ViewHost& host) {
     if (!m_csv_demo.pose.Empty()) {
         if (ui::FittedSelectable(m_csv_demo.name, "csv", m_use_csv)) m_use_csv = true;
     }
-    ImGui::SetNextItemWidth(-60);
+    ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 7.5f);
     ImGui::InputTextWithHint("##csv", "path/to/demo.csv", &m_csv_edit);
     widgets::RecordItem("sweeping/csv_path");
     ImGui::SameLine();
-    if (ImGui::Button("Load")) {
+    const bool browsed = widgets::BrowseButton("csv", m_csv_edit, {.extensions = {".csv"}});
+    ImGui::SameLine();
+    if (ImGui::Button("Load") || browsed) {
         m_csv_path = m_csv_edit;
         LoadCsv(&host);
     }

@@ -339,6 +339,21 @@ TEST_CASE("alphabet editor: a preset, a random alphabet, and a file saved and lo
     CHECK(ui.Arc().CurrentAlphabet().Tokens() == first);
 }
 
+TEST_CASE("alphabet editor: Browse opens the file browser at the typed file, and Choose loads it") {
+    UiDriver ui({}, {1280, 1000});
+    const std::string path = std::string(GPM_BINARY_DIR) + "/ui-browse-alphabet.json";
+    CHECK(ui.Arc().ApplyAlphabetSpec("paper") == "");
+    CHECK(ui.Arc().SaveAlphabet(path) == "");
+    CHECK(ui.Arc().ApplyAlphabetSpec("digits") == "");
+    ui.Type("inspector/alphabet_file", path);
+    ui.Click("alphabet/browse");
+    CHECK(ui.Shows("alphabet/browser/entry/ui-browse-alphabet.json"));  // listed in its folder
+    CHECK(ui.Arc().CurrentAlphabet().Token(0) == "0");                   // nothing loaded yet
+    ui.Click("alphabet/choose");
+    CHECK(ui.Arc().CurrentAlphabet().Token(0) == "offence");
+    CHECK_FALSE(ui.Shows("alphabet/choose"));  // the dialog closed
+}
+
 TEST_CASE("alphabet editor: a file that is not an alphabet is refused and the digits stay") {
     UiDriver ui;
     const std::string error = ui.Arc().ApplyAlphabetSpec(std::string(GPM_SOURCE_DIR) + "/assets/demo/arc/corners.json");

@@ -20,6 +20,7 @@
 #include "widgets/grid_view.h"
 #include "widgets/item_registry.h"
 #include "widgets/tooltip.h"
+#include "widgets/file_browser.h"
 
 namespace gpm {
 namespace {
@@ -97,9 +98,11 @@ void AlphabetPresets(ArcView& arc, ViewHost& host) {
     if (ImGui::InputInt("##random_seed", &random_seed)) random_seed = std::max(0, random_seed);
     widgets::RecordItem("inspector/alphabet_seed");
 
-    ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 6.5f);
+    // The path on a line of its own (paths are long), its buttons under it.
+    ImGui::SetNextItemWidth(-1);
     ImGui::InputTextWithHint("##alphabet_file", "alphabet file (.json or .txt)", &file_path);
     widgets::RecordItem("inspector/alphabet_file");
+    if (widgets::BrowseButton("alphabet", file_path, {.extensions = {".json", ".txt"}})) apply(file_path);
     ImGui::SameLine();
     if (ImGui::Button("Load")) apply(file_path.empty() ? std::string("(no file name)") : file_path);
     widgets::RecordItem("inspector/alphabet_load");

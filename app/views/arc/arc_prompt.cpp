@@ -27,6 +27,7 @@
 #include "widgets/item_registry.h"
 #include "widgets/token_strip.h"
 #include "widgets/tooltip.h"
+#include "widgets/file_browser.h"
 
 namespace gpm {
 namespace {
@@ -194,7 +195,9 @@ void DrawTokenView(ArcView& arc, ViewHost& host, const std::string& prompt) {
         ImGui::Separator();
         ImGui::SetNextItemWidth(ImGui::GetFontSize() * 16.0f);
         ImGui::InputTextWithHint("##tokenizer_file", "or a tokenizer file (tokenizer.json, .tiktoken)", &file);
-        if (ImGui::Button("Use this file") && !file.empty()) {
+        const bool browsed = widgets::BrowseButton("tokenizer", file, {.extensions = {".json", ".tiktoken"}});
+        ImGui::SameLine();
+        if ((ImGui::Button("Use this file") || browsed) && !file.empty()) {
             settings.encoding = std::filesystem::absolute(file).lexically_normal().string();
             ImGui::CloseCurrentPopup();
         }
