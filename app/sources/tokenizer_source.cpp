@@ -26,6 +26,7 @@ std::vector<std::string> TokenizerSearchDirs() {
         dirs.push_back((fs::path(dir) / "encoders").string());
     }
     dirs.push_back((fs::path(TiktokenPackageDir()) / "encoders").string());
+    dirs.push_back(kSystemEncodingsDir);
     return dirs;
 }
 
@@ -52,7 +53,7 @@ bool AnyEncodingAvailable() { return !AvailableEncodings().empty(); }
 
 std::string TokenizerInstallHint() {
     return std::string("no tokenizer encodings found: run scripts/setup (it installs the npm package tiktoken@") +
-           kTiktokenNpmVersion + " into " + TokenizerNpmCacheDir() +
+           kTiktokenNpmVersion + " into " + TokenizerNpmCacheDir() + " and, as root, " + kSystemEncodingsDir +
            "), or set GPM_TOKENIZER_DIR to a folder of NAME.json / NAME.tiktoken files";
 }
 

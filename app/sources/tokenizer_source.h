@@ -1,8 +1,10 @@
 #pragma once
 // Where tokenizer encodings come from: an explicit file (--tokenizer FILE), else a
 // name looked up in $GPM_TOKENIZER_DIR (NAME.json, NAME.tiktoken, encoders/NAME.json)
-// and then in the npm cache scripts/setup fills
-// (${XDG_CACHE_HOME:-$HOME/.cache}/gpm/npm/node_modules/tiktoken/encoders/NAME.json).
+// then in the npm cache scripts/setup fills
+// (${XDG_CACHE_HOME:-$HOME/.cache}/gpm/npm/node_modules/tiktoken/encoders/NAME.json),
+// then in the folder for every user it copies them to when run as root
+// (/usr/local/share/gpm/encodings/NAME.json).
 //
 // Loaded tokenizers are kept for the life of the process (p50k_base takes ~50 ms to
 // load, o200k_base ~200 ms); the cache is shared by threads.
@@ -17,6 +19,8 @@ namespace gpm {
 
 // The npm package version scripts/setup installs.
 inline constexpr const char* kTiktokenNpmVersion = "1.0.22";
+// Where scripts/setup also puts the encodings, for every user (when it may write there).
+inline constexpr const char* kSystemEncodingsDir = "/usr/local/share/gpm/encodings";
 
 std::string TokenizerNpmCacheDir();       // ${XDG_CACHE_HOME:-$HOME/.cache}/gpm/npm
 std::string TiktokenPackageDir();         // TokenizerNpmCacheDir()/node_modules/tiktoken

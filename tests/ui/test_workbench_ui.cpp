@@ -419,3 +419,26 @@ TEST_CASE("in a small window a long task name ends in an ellipsis and its toolti
     CHECK(gpm::ui::FitText("one long first line of text\nok", 60.0f).find("\u2026\nok") != std::string::npos);
     std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("a user without the npm cache finds the encodings in the folder setup fills for every user") {
+    if (!std::filesystem::exists(std::string(gpm::kSystemEncodingsDir) + "/p50k_base.json"))
+        return gpm::test::Skip("the encodings for every user", "run scripts/setup as root");
+    const std::string empty = std::string(GPM_BINARY_DIR) + "/empty-cache-" + std::to_string(getpid());
+    std::filesystem::create_directories(empty);
+    const char* xdg = std::getenv("XDG_CACHE_HOME");
+    const char* dir = std::getenv("GPM_TOKENIZER_DIR");
+    const std::string saved_xdg = xdg ? xdg : "", saved_dir = dir ? dir : "";
+    setenv("XDG_CACHE_HOME", empty.c_str(), 1);
+    unsetenv("GPM_TOKENIZER_DIR");
+    const auto file = gpm::FindEncodingFile("p50k_base");
+    const std::vector<std::string> dirs = gpm::TokenizerSearchDirs();
+    if (xdg) setenv("XDG_CACHE_HOME", saved_xdg.c_str(), 1);
+    else unsetenv("XDG_CACHE_HOME");
+    if (dir) setenv("GPM_TOKENIZER_DIR", saved_dir.c_str(), 1);
+    std::filesystem::remove_all(empty);
+    REQUIRE(file.has_value());
+    CHECK(*file == std::string(gpm::kSystemEncodingsDir) + "/p50k_base.json");
+    REQUIRE(dirs.size() == 2);
+    CHECK(dirs.front().find(empty) == 0);  // the user's cache first
+    CHECK(dirs.back() == gpm::kSystemEncodingsDir);
+}
