@@ -212,4 +212,26 @@ ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split) {
     return set;
 }
 
+std::string ArcTaskJson(const ArcTask& task) {
+    auto rows = [](const Grid& g) {
+        json out = json::array();
+        for (int r = 0; r < g.rows; ++r) {
+            json row = json::array();
+            for (int c = 0; c < g.cols; ++c) row.push_back(static_cast<int>(g.At(r, c)));
+            out.push_back(std::move(row));
+        }
+        return out;
+    };
+    auto pairs = [&](const std::vector<ArcPair>& list) {
+        json out = json::array();
+        for (const ArcPair& p : list) {
+            json pair = {{"input", rows(p.input)}};
+            if (p.output) pair["output"] = rows(*p.output);
+            out.push_back(std::move(pair));
+        }
+        return out;
+    };
+    return json{{"train", pairs(task.train)}, {"test", pairs(task.test)}}.dump();
+}
+
 }  // namespace gpm

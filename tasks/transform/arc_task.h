@@ -35,6 +35,10 @@ inline constexpr std::uintmax_t kArcMaxFileBytes = 4 * 1024 * 1024;  // largest 
 // a test "output" of null counts as absent.
 ArcTask ParseArcTask(std::string_view json_text, const std::string& label);
 ArcTask LoadArcTaskFile(const std::filesystem::path& file);
+// The task in the corpus's own form (one line, no spaces, rows as arrays of
+// numbers); a test pair without an output is written without "output".
+// ParseArcTask(ArcTaskJson(t)) gives back t's pairs.
+std::string ArcTaskJson(const ArcTask& task);
 
 enum class ArcSplit { Training, Evaluation, All };
 std::optional<ArcSplit> ParseArcSplit(std::string_view name);  // "training"|"evaluation"|"all"

@@ -55,6 +55,21 @@ TEST_CASE("a valid task parses with its pairs, and a test output is optional") {
     CHECK(task.test[1].input.cols == 2);
 }
 
+TEST_CASE("a task written as JSON reads back the same, in the corpus's compact form") {
+    const ArcTask task = ParseArcTask(kSmallTask, "small.json");
+    const std::string text = ArcTaskJson(task);
+    CHECK(text.rfind(R"({"test":[{"input":[[3,0],[0,0]],"output":[[0,3],[0,0]]},{"input":[[0,4]]}],"train":)", 0) == 0);
+    const ArcTask back = ParseArcTask(text, "back.json");
+    REQUIRE(back.train.size() == task.train.size());
+    REQUIRE(back.test.size() == task.test.size());
+    for (size_t i = 0; i < task.train.size(); ++i) {
+        CHECK(back.train[i].input == task.train[i].input);
+        CHECK(back.train[i].output == task.train[i].output);
+    }
+    CHECK(back.test[0].output == task.test[0].output);
+    CHECK_FALSE(back.test[1].output.has_value());
+}
+
 TEST_CASE("a test output of null means unknown; unknown keys are ignored") {
     const ArcTask task = ParseArcTask(
         R"({"name": "x", "train": [{"input": [[1]], "output": [[2]], "note": 1}], "test": [{"input": [[1]], "output": null}]})",

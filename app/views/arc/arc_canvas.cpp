@@ -11,6 +11,7 @@
 
 #include "app/views/arc/arc_panels.h"
 #include "app/views/arc/arc_view.h"
+#include "app/views/arc/grid_tools.h"
 #include "app/ui/colours.h"
 #include "app/ui/text.h"
 #include "app/ui/symbols.h"
@@ -78,56 +79,12 @@ void PairCard(const char* id, int number, const Grid& input, const Grid& output,
     ImGui::EndGroup();
 }
 
-// "Answer yourself": palette (digits), brush or bucket (F), size, copy the input,
-// clear, undo and redo (Ctrl+Z, Ctrl+Shift+Z), submit (Enter).
+// "Answer yourself": the painting tools, Copy input, Submit (Enter) and Stop.
 void AnswerToolbar(ArcView& arc, ViewHost& host, GridEditor& editor, const Grid& input) {
-    HumanAnswerState& h = arc.Panels().human;
-    const float side = ImGui::GetFrameHeight();
-    for (int c = 0; c < 10; ++c) {
-        ImGui::PushID(c);
-        const ImVec2 p = ImGui::GetCursorScreenPos();
-        if (ImGui::InvisibleButton("##colour", ImVec2(side, side))) h.colour = static_cast<std::uint8_t>(c);
-        widgets::RecordItem("arc/answer/colour/" + std::to_string(c));
-        if (ImGui::IsItemHovered()) widgets::Tooltip("%d: %s", c, widgets::ArcColourName(c));
-        ImDrawList* draw = ImGui::GetWindowDrawList();
-        draw->AddRectFilled(p, ImVec2(p.x + side, p.y + side), widgets::ArcColour(c));
-        if (h.colour == c) {
-            draw->AddRect(ImVec2(p.x - 2, p.y - 2), ImVec2(p.x + side + 2, p.y + side + 2), IM_COL32_WHITE, 0, 0, 2.0f);
-        } else {
-            draw->AddRect(p, ImVec2(p.x + side, p.y + side), ImGui::GetColorU32(ImGuiCol_Border));
-        }
-        ImGui::PopID();
-        ImGui::SameLine(0, 4);
-    }
-    ImGui::SameLine(0, 12);
-    ImGui::Checkbox("Fill (F)", &h.fill);
-    widgets::RecordItem("arc/answer/fill");
+    GridToolbar("arc/answer", arc.Panels().human.tool, editor);
     ImGui::SameLine();
-    int rows = editor.Current().rows, cols = editor.Current().cols;
-    ImGui::SetNextItemWidth(ImGui::CalcTextSize("000").x + side * 2);
-    if (ImGui::InputInt("##rows", &rows)) editor.Resize(rows, cols);
-    widgets::RecordItem("arc/answer/rows");
-    ImGui::SameLine(0, 2);
-    ImGui::TextUnformatted("x");
-    ImGui::SameLine(0, 2);
-    ImGui::SetNextItemWidth(ImGui::CalcTextSize("000").x + side * 2);
-    if (ImGui::InputInt("##cols", &cols)) editor.Resize(rows, cols);
-    widgets::RecordItem("arc/answer/cols");
     if (ImGui::Button("Copy input")) editor.Set(input);
     widgets::RecordItem("arc/answer/copy_input");
-    ImGui::SameLine();
-    if (ImGui::Button("Clear")) editor.Set(Grid(editor.Current().rows, editor.Current().cols));
-    widgets::RecordItem("arc/answer/clear");
-    ImGui::SameLine();
-    ImGui::BeginDisabled(!editor.CanUndo());
-    if (ImGui::Button("Undo")) editor.Undo();
-    widgets::RecordItem("arc/answer/undo");
-    ImGui::EndDisabled();
-    ImGui::SameLine();
-    ImGui::BeginDisabled(!editor.CanRedo());
-    if (ImGui::Button("Redo")) editor.Redo();
-    widgets::RecordItem("arc/answer/redo");
-    ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("Submit (Enter)"))
         if (const std::string error = arc.SubmitHumanAnswer(host); !error.empty()) host.SetError(error);
@@ -138,23 +95,6 @@ void AnswerToolbar(ArcView& arc, ViewHost& host, GridEditor& editor, const Grid&
     ImGui::SameLine();
     if (ImGui::Button("Stop")) arc.SetAnswering(false);
     widgets::RecordItem("arc/answer/stop");
-}
-
-// The answer being painted: a press paints (one undo step a stroke) or fills.
-void AnswerGrid(ArcView& arc, GridEditor& editor, ImVec2 box, const widgets::GridViewOptions& base) {
-    HumanAnswerState& h = arc.Panels().human;
-    widgets::GridCaption("Your answer", editor.Current());
-    const widgets::GridHover hover = widgets::DrawGrid("answer", editor.Current(), box, base);
-    widgets::RecordItem("arc/answer/grid");
-    if (hover.hovered && hover.row >= 0 && hover.col >= 0) {
-        if (h.fill) {
-            if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) editor.Fill(hover.row, hover.col, h.colour);
-        } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) editor.BeginStroke();
-            editor.Paint(hover.row, hover.col, h.colour);
-        }
-    }
-    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) editor.EndStroke();
 }
 
 void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width, const widgets::GridViewOptions& base) {
@@ -239,7 +179,7 @@ void TestSection(ArcView& arc, ViewHost& host, const ArcTask& task, float width,
     ImGui::SameLine();
     ImGui::BeginGroup();
     if (editor) {
-        AnswerGrid(arc, *editor, box, base);
+        PaintableGrid("arc/answer", "Your answer", arc.Panels().human.tool, *editor, box, base);
     } else if (tr && tr->prediction) {
         widgets::GridCaption("Prediction", *tr->prediction);
         if (pred_options.confidence && !confidence->empty()) {

@@ -63,8 +63,7 @@ struct HumanAnswerState {
     bool on = false;
     std::string task;                 // the task the editors are for
     std::map<int, GridEditor> grids;  // by test index
-    std::uint8_t colour = 1;
-    bool fill = false;                // the bucket instead of the brush
+    PaintTool tool;
 };
 
 struct ArcPanelState {

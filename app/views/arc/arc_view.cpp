@@ -1,6 +1,7 @@
 // Sections: construction and scene | selection | prompt | prediction | evaluate-all
 // job | merge marks and budget | keys, menu and text the fonts must cover.
 #include "app/views/arc/arc_view.h"
+#include "app/views/arc/grid_tools.h"
 
 #include <algorithm>
 #include <cctype>
@@ -136,9 +137,9 @@ void ArcView::SelectTask(int index) {
     m_state.test_index = 0;
     m_state.order.clear();  // a new task starts with its pairs in file order
     m_panels.scroll_to_selected = true;
-    const std::uint8_t colour = m_panels.human.colour;  // the colour chosen stays chosen
+    const PaintTool tool = m_panels.human.tool;  // the colour chosen stays chosen
     m_panels.human = HumanAnswerState{};
-    m_panels.human.colour = colour;
+    m_panels.human.tool = tool;
     InvalidatePrompt();
 }
 
@@ -730,11 +731,7 @@ void ArcView::HandleShortcuts(ViewHost& host, bool typing) {
     if (pressed('T') && !ctrl) m_state.show_truth = !m_state.show_truth;
     if (ctrl && pressed('Z') && !AnswerEditor()) ImGui::GetIO().KeyShift ? RedoPromptEdit() : UndoPromptEdit();
     if (GridEditor* editor = AnswerEditor()) {
-        const bool shift = ImGui::GetIO().KeyShift;
-        for (int digit = 0; digit < 10; ++digit)
-            if (pressed('0' + digit) && !ctrl) m_panels.human.colour = static_cast<std::uint8_t>(digit);
-        if (pressed('F') && !ctrl) m_panels.human.fill = !m_panels.human.fill;
-        if (ctrl && pressed('Z')) shift ? editor->Redo() : editor->Undo();
+        GridToolKeys(m_panels.human.tool, *editor, typing);
         if (pressed(keys::kEnter) && !ctrl)
             if (const std::string error = SubmitHumanAnswer(host); !error.empty()) host.SetError(error);
     }

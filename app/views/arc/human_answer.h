@@ -17,6 +17,12 @@ namespace gpm {
 inline constexpr const char* kHumanModel = "human";
 inline constexpr int kMaxArcSide = 30;  // ARC grids are at most 30 x 30
 
+// What a press on a painted grid does: paint this colour, or fill with it.
+struct PaintTool {
+    std::uint8_t colour = 1;
+    bool fill = false;  // the bucket instead of the brush
+};
+
 class GridEditor {
 public:
     explicit GridEditor(Grid start = Grid(3, 3));
