@@ -12,6 +12,7 @@
 #include "app/sources/tokenizer_source.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/sweep/pcfg_sweep.h"
+#include "app/sweep/sinusoid_run.h"
 #include "tasks/core/error.h"
 
 namespace gpm {
@@ -50,8 +51,17 @@ BatchPlan OpenBatchPlan(ExperimentStore& store, const std::string& run_id_or_las
             return RunPcfgItem(*p, n / p->tasks.size(), n % p->tasks.size(), model);
         };
         plan.holds = pcfg;
+    } else if (run->family == kSinusoidRunFamily) {
+        auto sinusoid = std::make_shared<SinusoidRun>(ReopenSinusoidRun(*run));
+        plan.run = sinusoid->run;
+        plan.model = sinusoid->spec.model;
+        for (size_t n = 0; n < static_cast<size_t>(sinusoid->Total()); ++n) plan.keys.push_back(sinusoid->ItemKey(n));
+        const SinusoidRun* s = sinusoid.get();
+        plan.run_item = [s](size_t n, Model& model) { return RunSinusoidItem(*s, n, model); };
+        plan.holds = sinusoid;
     } else {
-        throw InputError("run " + run->id + " is a " + run->family + " run: batch files are made for ARC and PCFG runs");
+        throw InputError("run " + run->id + " is a " + run->family +
+                         " run: batch files are made for ARC, PCFG and sinusoid runs");
     }
     if (IsBuiltinModel(plan.model))
         throw InputError("run " + run->id + " uses " + plan.model.name +

@@ -40,7 +40,7 @@ struct BatchPlan {
     std::shared_ptr<void> holds;                          // the sweep the functions refer to
 };
 
-// An ARC or PCFG run by id (or "last"). Throws InputError when there is none, it is
+// An ARC, PCFG or sinusoid run by id (or "last"). Throws InputError when there is none, it is
 // another family, its model is a built-in, or its server kind was never found.
 BatchPlan OpenBatchPlan(ExperimentStore& store, const std::string& run_id_or_last);
 

@@ -1,8 +1,10 @@
-// `gpm eval sinusoid | loops | sweeping` (see command_eval_complete.h).
+// `gpm eval loops | sweeping` and what `gpm eval sinusoid` shares with them
+// (complete_cli.h); the stored sinusoid sweep is command_eval_sinusoid.cpp.
 //
-// Index: options | settings and models from options | the table printed |
-// sinusoid | loops | sweeping | AddEvalCompleteCommands
+// Index: shared options, settings, models and table (complete_cli.h) | loops |
+// sweeping | AddEvalCompleteCommands
 #include "app/cli/command_eval_complete.h"
+#include "app/cli/complete_cli.h"
 
 #include <cmath>
 #include <cstdio>
@@ -22,39 +24,7 @@
 #include "tasks/model/builtin_models.h"
 
 namespace gpm {
-namespace {
-
-struct CommonOptions {
-    std::vector<std::string> models = {"builtin:sinefit"};
-    int trials = 11;
-    unsigned long long seed = 0;
-    double temperature = 0.0;
-    std::string separator = ",";
-    bool spaced_digits = false;
-    std::string fill = "repeat";
-    int band = -1;
-    std::string base_url, endpoint = "completions", api_key_env = "OPENAI_API_KEY";
-    ServerOptions server;  // --server, --timeout, --retries
-};
-
-struct SinusoidOptions {
-    CommonOptions common;
-    std::vector<std::string> families = {"sin"};
-    std::vector<double> periods = {3, 5};
-    double a = 1.0, b = 6.283185307179586, step = 0.05, horizon = 2.0;
-};
-
-struct LoopsOptions {
-    CommonOptions common;
-    std::vector<std::string> styles = {"narrow", "medium", "wide"};
-};
-
-struct SweepingOptions {
-    CommonOptions common;
-    int demos = 30;
-    std::vector<std::string> csv;
-    double noise = 0.004, rate = 3.0;
-};
+namespace complete_cli {
 
 void AddCommon(CLI::App* cmd, CommonOptions& o, int default_trials) {
     o.trials = default_trials;
@@ -74,7 +44,19 @@ void AddCommon(CLI::App* cmd, CommonOptions& o, int default_trials) {
     AddServerOptions(cmd, o.server);
 }
 
-// Settings from the common options; throws InputError naming the option.
+std::string SeparatorOf(const std::string& typed) {
+    std::string sep;
+    for (size_t i = 0; i < typed.size(); ++i) {
+        if (typed[i] == '\\' && i + 1 < typed.size() && typed[i + 1] == 'n') {
+            sep += '\n';
+            ++i;
+        } else {
+            sep += typed[i];
+        }
+    }
+    return sep;
+}
+
 CompletionSettings Settings(const CommonOptions& o, int dims) {
     CompletionSettings s;
     s.trials = o.trials;
@@ -82,16 +64,7 @@ CompletionSettings Settings(const CommonOptions& o, int dims) {
     s.temperature = o.temperature;
     s.dtw.band = o.band;
     s.fill = *ParseFillPolicy(o.fill);
-    std::string sep;
-    for (size_t i = 0; i < o.separator.size(); ++i) {
-        if (o.separator[i] == '\\' && i + 1 < o.separator.size() && o.separator[i + 1] == 'n') {
-            sep += '\n';
-            ++i;
-        } else {
-            sep += o.separator[i];
-        }
-    }
-    s.format.step_separator = sep;
+    s.format.step_separator = SeparatorOf(o.separator);
     if (dims > 1 && o.spaced_digits) s.format.dim_separator = ";";
     s.format.spaced_digits = o.spaced_digits;
     try {
@@ -105,7 +78,6 @@ CompletionSettings Settings(const CommonOptions& o, int dims) {
     return s;
 }
 
-// Every model, created before any trial runs so a bad name stops the command at once.
 std::vector<std::unique_ptr<Model>> Models(const CommonOptions& o) {
     std::vector<std::unique_ptr<Model>> models;
     for (ModelSpec& spec : ListedModelSpecs(o.models, o.base_url, o.endpoint, o.api_key_env, o.server)) {
@@ -116,15 +88,12 @@ std::vector<std::unique_ptr<Model>> Models(const CommonOptions& o) {
     return models;
 }
 
-void PrintHeader(const char* setting, bool versus_fit = false) {
+void PrintHeader(const char* setting, bool versus_fit) {
     std::printf("%-18s %-16s %7s %9s %8s %9s %8s %8s %8s %7s%s\n", "model", setting, "trials", "DTW mean", "sd", "median",
                 "min", "max", "invalid", "errors", versus_fit ? "  vs sinefit" : "");
 }
 
-// `fit_median`: builtin:sinefit's median DTW on the same prompts, printed as the
-// difference (NaN: no column).
-void PrintRow(const std::string& model, const std::string& setting, const TrialSummary& s,
-              double fit_median = std::numeric_limits<double>::quiet_NaN()) {
+void PrintRow(const std::string& model, const std::string& setting, const TrialSummary& s, double fit_median) {
     auto num = [](double v) {
         char b[32];
         if (std::isfinite(v)) std::snprintf(b, sizeof b, "%.2f", v);
@@ -143,6 +112,30 @@ void PrintRow(const std::string& model, const std::string& setting, const TrialS
                 num(s.dtw.max).c_str(), 100.0 * s.invalid_fraction, s.model_errors, versus.c_str());
 }
 
+int ExitFor(const std::vector<TrialSummary>& summaries) {
+    for (const TrialSummary& s : summaries)
+        if (s.trials > 0 && s.model_errors == s.trials) return kExitFailure;
+    return kExitOk;
+}
+
+}  // namespace complete_cli
+
+namespace {
+
+using namespace complete_cli;
+
+struct LoopsOptions {
+    CommonOptions common;
+    std::vector<std::string> styles = {"narrow", "medium", "wide"};
+};
+
+struct SweepingOptions {
+    CommonOptions common;
+    int demos = 30;
+    std::vector<std::string> csv;
+    double noise = 0.004, rate = 3.0;
+};
+
 // Runs every trial of every task for one model; a progress line on a terminal.
 std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& model, const CompletionSettings& s) {
     std::vector<TrialResult> all;
@@ -154,93 +147,6 @@ std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& mod
     }
     progress.Clear();
     return all;
-}
-
-// A model whose every trial failed makes the command fail (exit 1): its numbers are
-// not results.
-int ExitFor(const std::vector<TrialSummary>& summaries) {
-    for (const TrialSummary& s : summaries)
-        if (s.trials > 0 && s.model_errors == s.trials) return kExitFailure;
-    return kExitOk;
-}
-
-int RunSinusoid(const SinusoidOptions& o) {
-    try {
-        const CompletionSettings settings = Settings(o.common, 1);
-        std::vector<SinusoidFamily> families;
-        for (const std::string& f : o.families) families.push_back(*ParseSinusoidFamily(f));
-        std::vector<std::vector<SeriesTask>> tasks;  // per family, per periods
-        for (SinusoidFamily family : families) {
-            tasks.emplace_back();
-            for (double periods : o.periods) {
-                SinusoidParams p;
-                p.family = family;
-                p.a = o.a;
-                p.b = o.b;
-                p.step = o.step;
-                p.context_periods = periods;
-                p.horizon_periods = o.horizon;
-                ValidateSinusoidParams(p, "--");
-                tasks.back().push_back(MakeSinusoidTask(p));
-            }
-        }
-        auto models = Models(o.common);
-        std::printf("sinusoid completion: a %g, b %.4g, step %g, %g periods to predict, %d trials, seed %llu, values 0..100\n",
-                    o.a, o.b, o.step, o.horizon, settings.trials, o.common.seed);
-        std::printf("DTW to the ground truth (lower is better); sd = sample standard deviation over trials;\n"
-                    "vs sinefit = median DTW minus builtin:sinefit's (least-squares regression) on the same prompts\n\n");
-        PrintHeader("family periods", true);
-        std::fflush(stdout);
-        // Settings x (the baseline + each model): a progress line on a terminal.
-        const size_t settings_count = families.size() * o.periods.size();
-        const size_t total = settings_count * (models.size() + 1);
-        size_t done = 0;
-        ProgressLine progress(false);
-        const auto step = [&] {
-            ++done;
-            progress.Show(std::to_string(done) + " of " + std::to_string(total) + " settings", done == total);
-        };
-        // The regression baseline on every setting, whichever models were asked for.
-        std::vector<std::vector<double>> fit_median(families.size(), std::vector<double>(o.periods.size()));
-        {
-            auto fit = CreateBuiltinModel("builtin:sinefit");
-            for (size_t fi = 0; fi < families.size(); ++fi)
-                for (size_t pi = 0; pi < o.periods.size(); ++pi) {
-                    fit_median[fi][pi] = Summarise(RunTrials(tasks[fi][pi], *fit, settings)).dtw.median;
-                    step();
-                }
-        }
-        std::vector<TrialSummary> summaries;
-        for (auto& model : models) {
-            for (size_t fi = 0; fi < families.size(); ++fi) {
-                for (size_t pi = 0; pi < o.periods.size(); ++pi) {
-                    const TrialSummary s = Summarise(RunTrials(tasks[fi][pi], *model, settings));
-                    step();
-                    progress.Clear();
-                    char setting[64];
-                    std::snprintf(setting, sizeof setting, "%-6s %g", SinusoidFamilyName(families[fi]), o.periods[pi]);
-                    PrintRow(model->Name(), setting, s, fit_median[fi][pi]);
-                    summaries.push_back(s);
-                }
-            }
-        }
-        for (auto& model : models)
-            if (model->IsBaseline()) std::printf("\n%s is a built-in baseline, not a language model.", model->Name().c_str());
-        std::printf("\n");
-        return ExitFor(summaries);
-    } catch (const InputError& e) {
-        std::string what = e.what();
-        // ValidateSinusoidParams names its fields ("--.b", "--.context_periods"): say the option.
-        for (const auto& [field, option] : {std::pair{"--.context_periods", "--periods"}, {"--.horizon_periods", "--horizon"},
-                                            {"--.", "--"}}) {
-            if (what.starts_with(field)) {
-                what = option + what.substr(std::string_view(field).size());
-                break;
-            }
-        }
-        std::fprintf(stderr, "gpm eval sinusoid: %s\n", what.c_str());
-        return kExitBadInput;
-    }
 }
 
 int RunLoops(const LoopsOptions& o) {
@@ -319,22 +225,7 @@ int RunSweeping(const SweepingOptions& o) {
 }  // namespace
 
 void AddEvalCompleteCommands(CliRegistry& cli) {
-    auto sinusoid = std::make_shared<SinusoidOptions>();
-    CLI::App* s = cli.eval->add_subcommand("sinusoid", "Sequence completion of sinusoids (DTW per model and setting)");
-    AddCommon(s, sinusoid->common, 11);
-    s->add_option("--family", sinusoid->families, "sin = a·sin(bx), xsin = a·x·sin(bx), decay = a/2^x·sin(bx); comma-separated")
-        ->delimiter(',')
-        ->capture_default_str()
-        ->check(CLI::IsMember({"sin", "xsin", "decay"}));
-    s->add_option("--periods", sinusoid->periods, "Periods of context, comma-separated")
-        ->delimiter(',')
-        ->capture_default_str()
-        ->check(PositiveNumberUpTo(kSinusoidMaxPeriods));
-    s->add_option("--a", sinusoid->a, "Amplitude")->capture_default_str();
-    s->add_option("--b", sinusoid->b, "Angular frequency (one period = 2π/b in x)")->capture_default_str();
-    s->add_option("--step", sinusoid->step, "x between samples")->capture_default_str()->check(PositiveNumberUpTo(1e6));
-    s->add_option("--horizon", sinusoid->horizon, "Periods to predict")->capture_default_str()->check(PositiveNumberUpTo(kSinusoidMaxPeriods));
-    cli.OnRun(s, [sinusoid] { return RunSinusoid(*sinusoid); });
+    AddEvalSinusoidCommands(cli);
 
     auto loops = std::make_shared<LoopsOptions>();
     CLI::App* l = cli.eval->add_subcommand("loops", "Whiteboard loops: draw the third loop from two (DTW)");

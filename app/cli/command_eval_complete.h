@@ -6,11 +6,17 @@
 //   gpm eval loops --style narrow,medium,wide --trials 3
 //   gpm eval sweeping --demos 30 [--csv a.csv,b.csv]      (synthetic unless --csv)
 //
-// Bad values give one line on stderr and exit code 2.
+// Bad values give one line on stderr and exit code 2. `eval sinusoid` stores one run
+// per model in the experiment store (family "sinusoid", app/sweep/sinusoid_run.h):
+// --store, --resume RUN, --no-cache, --concurrency; the same options make
+// `gpm batch export sinusoid` (command_eval_sinusoid.cpp).
 #include "app/cli/registry.h"
 
 namespace gpm {
 
+// Adds sinusoid (AddEvalSinusoidCommands), loops and sweeping.
 void AddEvalCompleteCommands(CliRegistry& cli);
+// `gpm eval sinusoid` and `gpm batch export sinusoid`.
+void AddEvalSinusoidCommands(CliRegistry& cli);
 
 }  // namespace gpm

@@ -15,6 +15,7 @@
 #include "app/store/experiment_store.h"
 #include "app/store/run_export.h"
 #include "app/sweep/improve_run.h"
+#include "app/sweep/sinusoid_run.h"
 
 namespace gpm {
 namespace {
@@ -36,10 +37,12 @@ struct FamilyCells {
 };
 FamilyCells FamilyColumns(const RunRecord& run, const RunStats& stats) {
     if (run.family == kImproveFamily) return {"-", "  " + ImproveRunListNote(run)};
+    // A sinusoid trial has a DTW, not a right or wrong answer.
+    const std::string solved = run.family == kSinusoidRunFamily ? "-" : std::to_string(stats.solved);
     // Batch runs (gpm batch): how far the import got.
     if ((run.status == kRunExported || run.status == kRunSubmitted) && stats.done > 0)
-        return {std::to_string(stats.solved), " (partly imported)"};
-    return {std::to_string(stats.solved), ""};
+        return {solved, " (partly imported)"};
+    return {solved, ""};
 }
 
 }  // namespace
@@ -55,12 +58,12 @@ int RunRunsList(const RunsOptions& o) {
             std::printf("no runs in %s\n", path.c_str());
             return kExitOk;
         }
-        std::printf("%-22s %-16s  %-7s %-24s %-10s %11s  %7s  %s\n", "id", "date (UTC)", "family", "model", "split",
+        std::printf("%-22s %-16s  %-8s %-24s %-10s %11s  %7s  %s\n", "id", "date (UTC)", "family", "model", "split",
                     "done/total", "solved", "status");
         for (const auto& [run, stats] : runs) {
             const std::string done = std::to_string(stats.done) + "/" + std::to_string(run.item_count);
             const FamilyCells cells = FamilyColumns(run, stats);
-            std::printf("%-22s %-16s  %-7s %-24s %-10s %11s  %7s  %s%s\n", run.id.c_str(),
+            std::printf("%-22s %-16s  %-8s %-24s %-10s %11s  %7s  %s%s\n", run.id.c_str(),
                         ShortDate(run.created_at).c_str(), run.family.c_str(), run.model.c_str(), run.split.c_str(),
                         done.c_str(), cells.solved.c_str(), run.status.c_str(), cells.note.c_str());
         }
