@@ -1,4 +1,4 @@
-// `gpm export arc` and `gpm export pcfg`: batch export as PNG files (command_export.h).
+// `gpm export arc | pcfg | sinusoid`: batch export as PNG files (command_export.h).
 //
 // The parent loads the tasks and the run's results once, closes the store and forks
 // --jobs workers (one GL context each: render/ allows one backend per process, and a
@@ -625,6 +625,36 @@ std::vector<ExportItem> PlanPcfgItems(const PcfgRun& run, const std::vector<Resu
     return items;
 }
 
+// ---- sinusoid ----
+
+// The run's stored trials as items, labelled with their DTW.
+std::vector<ExportItem> PlanSinusoidItems(const SinusoidRun& run, const std::vector<ResultRecord>& results) {
+    std::vector<const ResultRecord*> by_item(static_cast<size_t>(run.Total()), nullptr);
+    for (const ResultRecord& r : results)
+        if (const long n = run.ItemIndex(r.item_key); n >= 0) by_item[static_cast<size_t>(n)] = &r;
+    const size_t trials = static_cast<size_t>(run.spec.settings.trials);
+    std::vector<ExportItem> items;
+    for (size_t n = 0; n < by_item.size(); ++n) {
+        if (!by_item[n]) continue;
+        const ResultRecord& r = *by_item[n];
+        const SinusoidSetting& s = run.settings[n / trials];
+        const int trial = static_cast<int>(n % trials);
+        ExportItem item;
+        item.file = ExportSinusoidImageName(SinusoidFamilyName(s.family), PeriodsText(s.periods), trial);
+        // "#2" as the view's trial table numbers it (the file says trial 1: seed + 1).
+        item.label = std::string(SinusoidFamilyName(s.family)) + " " + PeriodsText(s.periods) + " \u00b7 #" +
+                     std::to_string(trial + 1);
+        char dtw[64];
+        if (!r.error.empty()) std::snprintf(dtw, sizeof dtw, ": model error");
+        else if (r.score) std::snprintf(dtw, sizeof dtw, ": DTW %.2f", *r.score);
+        else std::snprintf(dtw, sizeof dtw, ": no DTW");
+        item.label += dtw;
+        item.section = SinusoidTrialSection(run, n / trials, trial);
+        items.push_back(std::move(item));
+    }
+    return items;
+}
+
 }  // namespace
 
 std::string ExportImageName(const std::string& task_id, int test_index) {
@@ -639,6 +669,27 @@ std::string ExportPcfgImageName(int alphabet, int k, int w) {
 
 nlohmann::json PcfgCellSection(const std::string& run_id, int alphabet, int k, int w) {
     return {{"selected", run_id}, {"cell", {{"k", k}, {"w", w}, {"alphabet", alphabet}}}};
+}
+
+std::string ExportSinusoidImageName(const std::string& family, const std::string& periods, int trial) {
+    char name[128];
+    std::snprintf(name, sizeof name, "sinusoid_%s_p%s_t%02d.png", family.c_str(), periods.c_str(), trial);
+    return name;
+}
+
+nlohmann::json SinusoidTrialSection(const SinusoidRun& run, size_t setting, int trial) {
+    const SinusoidSetting& s = run.settings[setting];
+    const SinusoidParams p = SinusoidSettingParams(run.spec, s.family, s.periods);
+    // The series as well as the run: the section reads as itself before the run is read.
+    return {{"family", SinusoidFamilyName(s.family)},
+            {"a", p.a},
+            {"b", p.b},
+            {"step", p.step},
+            {"context_periods", p.context_periods},
+            {"horizon_periods", p.horizon_periods},
+            {"scale", p.scale},
+            {"range_max", p.range.hi},
+            {"stored", {{"run", run.run.id}, {"trial", trial}}}};
 }
 
 namespace {
@@ -753,6 +804,52 @@ int RunExportPcfg(const ExportPcfgOptions& o) {
     });
 }
 
+int RunExportSinusoid(const ExportSinusoidOptions& o) {
+    const char* command = "gpm export sinusoid";
+    return ExitCodeOf(command, [&] {
+        OpenedStore opened = OpenStore(o.store, StoreUse::ExistingToRead, command);
+        if (!opened.store) return opened.exit_code;
+        const std::optional<RunRecord> record = opened.store->FindRun(o.run, kSinusoidRunFamily);
+        if (!record)
+            throw InputError(o.run == "last" ? "no sinusoid run in " + opened.path
+                                             : "no run \"" + o.run + "\" in " + opened.path);
+        if (record->family != kSinusoidRunFamily)
+            throw InputError("run " + record->id + " is a " + record->family + " run, not a sinusoid run");
+        const SinusoidRun run = ReopenSinusoidRun(*record);
+        const std::vector<ResultRecord> results = opened.store->Results(record->id);
+        ReadPaths read;
+        read.store = opened.path;
+        CheckOutputs(o.output, read);
+        opened.store.reset();  // the workers are forked without it
+        // The sinusoid view reads the run from the store the workbench opens, which
+        // $GPM_STORE names: the one --store chose (set before the workers are forked).
+        ::setenv("GPM_STORE", opened.path.c_str(), 1);
+
+        AppState base;
+        base.view = "sinusoid";
+        if (!o.output.size.empty())
+            if (const auto size = ParseSize(o.output.size)) {
+                base.window_width = size->width;
+                base.window_height = size->height;
+            }
+        ExportPlan plan;
+        plan.command = command;
+        plan.out_dir = o.output.out_dir;
+        plan.timings = o.output.timings;
+        plan.arc = std::make_shared<const ArcSource>(LoadArcSource("", "", "all"));
+        plan.run = *record;
+        plan.items = PlanSinusoidItems(run, results);
+        plan.scene_of = [base](const ExportItem& item) {
+            AppState state = base;
+            state.views["sinusoid"] = item.section;
+            return state;
+        };
+        plan.title = "sinusoid run " + record->id + " (" + record->model + ", " + record->split + "): " +
+                     std::to_string(plan.items.size()) + " trials";
+        return RunPlan(plan, o.output, {base.window_width, base.window_height});
+    });
+}
+
 namespace {
 
 void AddOutputOptions(CLI::App* cmd, ExportOutput& o) {
@@ -790,6 +887,14 @@ void AddExportCommands(CliRegistry& cli) {
     AddStoreOption(pcmd, pcfg->store);
     AddOutputOptions(pcmd, pcfg->output);
     cli.OnRun(pcmd, [pcfg] { return RunExportPcfg(*pcfg); });
+
+    auto sinusoid = std::make_shared<ExportSinusoidOptions>();
+    CLI::App* scmd = group->add_subcommand("sinusoid", "One PNG per stored trial of a sinusoid run (the sinusoid view)");
+    AddVersionFlag(scmd);
+    AddStoredRunOption(scmd, sinusoid->run, "The stored sinusoid run (id or last)")->capture_default_str();
+    AddStoreOption(scmd, sinusoid->store);
+    AddOutputOptions(scmd, sinusoid->output);
+    cli.OnRun(scmd, [sinusoid] { return RunExportSinusoid(*sinusoid); });
 }
 
 }  // namespace gpm

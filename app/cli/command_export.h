@@ -7,12 +7,16 @@
 //     (the same SnapshotScene and OffscreenRenderer);
 //   - pcfg: one PNG per cell (k, w) and alphabet of a stored PCFG run: the PCFG sweep
 //     view with that run selected and that cell's tasks in the prompt pane, as
-//     `gpm snapshot --scene` draws a scene with the same "pcfg-sweep" section.
+//     `gpm snapshot --scene` draws a scene with the same "pcfg-sweep" section;
+//   - sinusoid: one PNG per stored trial of a sinusoid run: the sinusoid view with the
+//     setting's stored trials and that trial selected, as `gpm snapshot --scene` draws
+//     a scene with the same "sinusoid" section (SinusoidTrialSection).
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "app/cli/registry.h"
+#include "app/sweep/sinusoid_run.h"
 
 namespace gpm {
 
@@ -46,11 +50,22 @@ struct ExportPcfgOptions {
 };
 int RunExportPcfg(const ExportPcfgOptions& options);
 
+struct ExportSinusoidOptions {
+    ExportOutput output;
+    std::string run = "last";  // a stored sinusoid run
+    std::string store;
+};
+int RunExportSinusoid(const ExportSinusoidOptions& options);
+
 // The file name of one ARC test input's image: "007bbfb7_0.png".
 std::string ExportImageName(const std::string& task_id, int test_index);
 // One PCFG cell's: "pcfg_a0_k04_w01.png" (alphabet index, k, w).
 std::string ExportPcfgImageName(int alphabet, int k, int w);
 // The "pcfg-sweep" section that shows that cell of run `run_id`.
 nlohmann::json PcfgCellSection(const std::string& run_id, int alphabet, int k, int w);
+// One sinusoid trial's: "sinusoid_xsin_p5_t03.png" (family, periods, trial).
+std::string ExportSinusoidImageName(const std::string& family, const std::string& periods, int trial);
+// The "sinusoid" section that shows trial `trial` of setting `setting` of a stored run.
+nlohmann::json SinusoidTrialSection(const SinusoidRun& run, size_t setting, int trial);
 
 }  // namespace gpm

@@ -9,6 +9,7 @@
 
 #include "app/view_host.h"
 #include "app/ui/colours.h"
+#include "app/sweep/sinusoid_run.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_identity.h"
 #include "widgets/item_registry.h"
@@ -40,6 +41,7 @@ void SinusoidView::Refresh() {
     m_generated = true;
     // Trials of another function or prompt would be scored against the wrong truth.
     DiscardTrials();
+    if (!m_stored_pending) m_stored_run.clear();
     m_plot.auto_fit = true;
     RebuildPlotData();
 }
@@ -194,6 +196,7 @@ nlohmann::json SinusoidView::SaveState() const {
     j["range_max"] = m_params.range.hi;
     WriteRunFields(j, m_model, m_settings);
     j["run"] = m_run_on_open;
+    if (!m_stored_run.empty()) j["stored"] = {{"run", m_stored_run}, {"trial", m_stored_trial}};
     return j;
 }
 
@@ -215,6 +218,15 @@ void SinusoidView::LoadState(JsonFields& f) {
     CompletionSettings settings;
     ReadRunFields(f, model, settings, 1);
     const bool run = f.Boolean("run", false);
+    std::string stored_run;
+    int stored_trial = 0;
+    if (f.Has("stored")) {
+        JsonFields s = f.Object("stored");
+        stored_run = s.String("run", "");
+        if (stored_run.empty()) throw InputError(s.Path("run") + ": expected the id of a stored sinusoid run");
+        stored_trial = static_cast<int>(s.Integer("trial", 0, 0, 999));
+        s.RejectUnknown();
+    }
     // Nothing above threw: take it all.
     m_params = p;
     m_model = model;
@@ -222,7 +234,41 @@ void SinusoidView::LoadState(JsonFields& f) {
     m_run_on_open = run;
     m_format_edit = FormatEdit{};
     m_generated = false;
+    m_stored_run = stored_run;
+    m_stored_trial = stored_trial;
+    m_stored_pending = !stored_run.empty();
     Refresh();
+}
+
+void SinusoidView::Tick(ViewHost& host) {
+    if (!m_stored_pending) return;
+    m_stored_pending = false;
+    ExperimentStore* store = host.Store();
+    if (!store) return;
+    try {
+        const std::optional<RunRecord> record = store->FindRun(m_stored_run);
+        if (!record) throw InputError("no run \"" + m_stored_run + "\" in " + store->Path());
+        const SinusoidRun run = ReopenSinusoidRun(*record);
+        const long setting = run.SettingIndex(m_params.family, m_params.context_periods);
+        if (setting < 0)
+            throw InputError("run " + record->id + " has no setting " + SinusoidFamilyName(m_params.family) + " " +
+                             PeriodsText(m_params.context_periods));
+        m_params = SinusoidSettingParams(run.spec, m_params.family, m_params.context_periods);
+        m_settings = run.spec.settings;
+        m_model = run.spec.model.name;
+        m_format_edit = FormatEdit{};
+        m_stored_pending = true;  // Refresh keeps the reference
+        Refresh();
+        m_stored_pending = false;
+        m_trials = SinusoidSettingTrials(run, static_cast<size_t>(setting), store->Results(record->id));
+        m_trials_model = m_model;
+        m_selected = -1;
+        for (size_t i = 0; i < m_trials.size(); ++i)
+            if (m_trials[i].trial == m_stored_trial) m_selected = static_cast<int>(i);
+        RebuildPlotData();
+    } catch (const std::exception& e) {
+        host.SetError("stored sinusoid run: " + std::string(e.what()));
+    }
 }
 
 std::string SinusoidView::TextToDraw() const {

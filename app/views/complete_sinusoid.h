@@ -2,6 +2,11 @@
 // The "sinusoid" view: one function of the paper's three families, its prompt, a
 // model's trials drawn over the ground truth (context solid, truth dashed, trials
 // light, their median bold), and the DTW of every trial and of the median.
+//
+// A scene may show a stored run's trials instead of asking a model: "stored":
+// {"run": ID, "trial": N} with the section's family and context_periods naming the
+// setting; the run's series, format and model replace the section's on the first
+// frame, trial N is selected, and no model is called (`gpm export sinusoid`).
 #include <string>
 #include <vector>
 
@@ -25,6 +30,8 @@ public:
     nlohmann::json SaveState() const override;
     void LoadState(JsonFields& fields) override;
     std::string TextToDraw() const override;
+    // Reads the stored run a scene names (see above) once the store is at hand.
+    void Tick(ViewHost& host) override;
 
     // For tests and the CLI.
     const SinusoidParams& Params() const { return m_params; }
@@ -50,6 +57,12 @@ private:
     std::vector<std::vector<double>> m_trial_lines;
 
     widgets::PlotState m_plot;
+
+    // The stored trials the scene asked for: run id ("" = none), trial, and whether
+    // they are still to be read from the store.
+    std::string m_stored_run;
+    int m_stored_trial = 0;
+    bool m_stored_pending = false;
 };
 
 }  // namespace gpm

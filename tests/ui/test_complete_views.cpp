@@ -14,6 +14,9 @@
 #include "app/cli/registry.h"
 #include "app/ui/keys.h"
 #include "app/scene.h"
+#include "app/store/experiment_store.h"
+#include "app/sweep/sinusoid_run.h"
+#include "tasks/model/builtin_models.h"
 #include "app/views/complete_loops.h"
 #include "app/views/complete_sinusoid.h"
 #include "app/views/complete_sinusoid_sweep.h"
@@ -111,6 +114,49 @@ TEST_CASE("the completion views are registered under their names") {
         CAPTURE(name);
         CHECK(std::find(gpm::ViewNames().begin(), gpm::ViewNames().end(), name) != gpm::ViewNames().end());
     }
+}
+
+TEST_CASE("sinusoid view: a scene's stored trials come from the store, with the run's settings, and no model is asked") {
+    // The ui tests' store ($GPM_STORE): a run whose server does not exist, answered here.
+    std::string run_id;
+    std::vector<gpm::ResultRecord> stored;
+    {
+        gpm::ExperimentStore store(gpm::ResolveStorePath(""));
+        gpm::SinusoidRunSpec spec;
+        spec.model.name = "openai:nowhere";
+        spec.model.base_url = "http://127.0.0.1:9";
+        spec.model.server = "vllm";
+        spec.families = {gpm::SinusoidFamily::XSin};
+        spec.periods = {4};
+        spec.shape.step = 0.04;
+        spec.settings.trials = 4;
+        spec.settings.format.step_separator = ";";
+        const gpm::SinusoidRun run = gpm::CreateSinusoidRun(store, spec);
+        run_id = run.run.id;
+        auto answerer = gpm::CreateBuiltinModel("builtin:ngram");
+        for (size_t n = 0; n < 4; ++n) {
+            gpm::ResultRecord r = gpm::RunSinusoidItem(run, n, *answerer);
+            r.run_id = run_id;
+            REQUIRE(store.InsertResult(r));
+            stored.push_back(r);
+        }
+    }
+    {
+        UiDriver ui(ViewState("sinusoid", {{"family", "xsin"}, {"context_periods", 4}, {"stored", {{"run", run_id}, {"trial", 2}}}}));
+        auto* view = Find<gpm::SinusoidView>(ui, "sinusoid");
+        REQUIRE(view);
+        CHECK(view->Params().step == 0.04);
+        CHECK(view->Prompt().find(';') != std::string::npos);
+        REQUIRE(view->Trials().size() == 4);
+        for (size_t i = 0; i < 4; ++i) {
+            CHECK(view->Trials()[i].completion.text == stored[i].completion);
+            CHECK(view->Trials()[i].dtw == *stored[i].score);
+        }
+        CHECK(ui.wb->StateForSaving().views.at("sinusoid").at("stored") == nlohmann::json{{"run", run_id}, {"trial", 2}});
+    }
+    // A setting the run does not have is said, and nothing is shown.
+    UiDriver other(ViewState("sinusoid", {{"family", "sin"}, {"context_periods", 4}, {"stored", {{"run", run_id}}}}));
+    CHECK(Find<gpm::SinusoidView>(other, "sinusoid")->Trials().empty());
 }
 
 TEST_CASE("sinusoid view: Run gives 11 scored trials, the wheel zooms the plot, F5 runs again") {
@@ -217,6 +263,10 @@ TEST_CASE("scene state: round trip, and bad values name the field") {
     CHECK(LoadError("sinusoid", {{"fill", "zero"}}).find("scene: sinusoid.fill") == 0);
     CHECK(LoadError("sinusoid", {{"format", {{"step_separator", "7"}}}}).find("scene: sinusoid.format.step_separator") == 0);
     CHECK(LoadError("sinusoid", {{"tirals", 3}}).find("tirals") != std::string::npos);
+    // A stored run's trials (gpm export sinusoid): the run is named, the trial in range.
+    CHECK(LoadError("sinusoid", {{"stored", {{"run", ""}}}}).find("sinusoid.stored.run") != std::string::npos);
+    CHECK(LoadError("sinusoid", {{"stored", {{"run", "r"}, {"trial", -1}}}}).find("sinusoid.stored.trial") != std::string::npos);
+    CHECK(LoadError("sinusoid", {{"stored", {{"run", "r"}, {"tiral", 1}}}}).find("tiral") != std::string::npos);
     CHECK(LoadError("loops", {{"style", "huge"}}).find("scene: loops.style") == 0);
     CHECK(LoadError("loops", {{"format", {{"spaced_digits", true}}}}).find("scene: loops.format.dim_separator") == 0);
     CHECK(LoadError("sweeping", {{"demo", 40}}).find("scene: sweeping.demo") == 0);

@@ -1,4 +1,4 @@
-// `gpm export arc` end to end: images named per test input and equal to `gpm snapshot`
+// `gpm export arc | pcfg | sinusoid` end to end: images named per test input and equal to `gpm snapshot`
 // of the same state, the contact sheet's layout and its index, Ctrl+C mid-export, a bad
 // task file, more jobs than work, and bad option values.
 #include <doctest/doctest.h>
@@ -11,6 +11,9 @@
 
 #include "app/cli/command_export.h"
 #include "app/scene.h"
+#include "app/store/experiment_store.h"
+#include "app/sweep/sinusoid_run.h"
+#include "tasks/model/builtin_models.h"
 #include "render/contact_sheet.h"
 #include "render/png.h"
 #include "tests/golden/image_compare.h"
@@ -293,4 +296,63 @@ TEST_CASE("export arc: a worker that dies fails its remaining images; the other 
     CHECK(written + failed == total);  // the other worker drew all of its share
     CHECK(static_cast<size_t>(written) == Files(out).size());
     CHECK(child.Stderr().find("its worker ended with signal 9") != std::string::npos);
+}
+
+TEST_CASE("export sinusoid: one PNG per stored trial, equal to gpm snapshot of that scene; no model is asked") {
+    TempDir dir;
+    const std::string store_path = dir / "runs.sqlite";
+    // A run whose server is gone: its trials were answered (here by builtin:ngram) and
+    // stored, so drawing them must not ask any model.
+    std::string run_id;
+    {
+        gpm::ExperimentStore store(store_path);
+        gpm::SinusoidRunSpec spec;
+        spec.model.name = "openai:gone";
+        spec.model.base_url = "http://127.0.0.1:9";
+        spec.model.server = "vllm";
+        spec.families = {gpm::SinusoidFamily::Sin, gpm::SinusoidFamily::Decay};
+        spec.periods = {3};
+        spec.settings.trials = 3;
+        spec.settings.seed = 2;
+        const gpm::SinusoidRun run = gpm::CreateSinusoidRun(store, spec);
+        run_id = run.run.id;
+        auto answerer = gpm::CreateBuiltinModel("builtin:ngram");
+        for (size_t n = 0; n < static_cast<size_t>(run.Total()); ++n) {
+            if (n == 4) continue;  // decay 3, trial 1: not stored
+            gpm::ResultRecord r = gpm::RunSinusoidItem(run, n, *answerer);
+            r.run_id = run_id;
+            REQUIRE(store.InsertResult(r));
+        }
+        store.SetRunStatus(run_id, gpm::kRunCancelled);
+    }
+    const std::string out = dir / "trials";
+    const auto r = RunGpm({"export", "sinusoid", "--run", run_id, "--store", store_path, "--out-dir", out, "--jobs", "2",
+                           "--sheet", dir / "trials.png", "--quiet"},
+                          dir.Path());
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    CHECK(Files(out) == std::set<std::string>{"sinusoid_sin_p3_t00.png", "sinusoid_sin_p3_t01.png", "sinusoid_sin_p3_t02.png",
+                                              "sinusoid_decay_p3_t00.png", "sinusoid_decay_p3_t02.png"});
+    CHECK(r.out.find("5 of 5 images") != std::string::npos);
+    CHECK(fs::exists(dir.Path() / "trials.html"));
+
+    // The same trial through a scene file and gpm snapshot, with the store it reads.
+    gpm::ExperimentStore store(store_path, gpm::ExperimentStore::ReadOnly{});
+    const gpm::SinusoidRun run = gpm::ReopenSinusoidRun(*store.FindRun(run_id));
+    gpm::AppState scene;
+    scene.view = "sinusoid";
+    scene.views["sinusoid"] = gpm::SinusoidTrialSection(run, 1, 2);
+    gpm::SaveSceneFile(dir / "trial.json", scene);
+    const std::string single = dir / "single.png";
+    const auto s = RunGpm({"snapshot", "--scene", dir / "trial.json", "--out", single}, dir.Path(), {{"GPM_STORE", store_path}});
+    REQUIRE_MESSAGE(s.code == 0, s.err);
+    const auto diff = gpm::testing::CompareImages(Read(fs::path(out) / "sinusoid_decay_p3_t02.png"), Read(single));
+    CHECK_MESSAGE(gpm::testing::WithinGoldenTolerance(diff), gpm::testing::DescribeDiff(diff));
+    // Another trial of the same setting is drawn selected: a different image.
+    CHECK_FALSE(gpm::testing::WithinGoldenTolerance(
+        gpm::testing::CompareImages(Read(fs::path(out) / "sinusoid_decay_p3_t00.png"), Read(single))));
+    // A PCFG run is not a sinusoid run.
+    const auto wrong = RunGpm({"export", "sinusoid", "--run", "nosuch", "--store", store_path, "--out-dir", out, "--quiet"},
+                              dir.Path());
+    CHECK(wrong.code == 2);
+    CHECK(wrong.err.find("no run \"nosuch\"") != std::string::npos);
 }
