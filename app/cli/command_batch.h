@@ -1,7 +1,7 @@
 #pragma once
 // `gpm batch`: sweeps beyond one machine through OpenAI batch files (app/batch/).
 //
-//   gpm batch export arc|pcfg [the options of gpm eval arc|pcfg] --out requests.jsonl
+//   gpm batch export arc|pcfg|sinusoid [the options of gpm eval arc|pcfg|sinusoid] --out requests.jsonl
 //       plans the run in the store (status exported) and writes one request line per
 //       item the completion cache does not answer, split into files under the OpenAI
 //       Batch API's limits (50,000 lines, 200 MB); prints "run: ID" and the counts.

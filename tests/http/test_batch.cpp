@@ -759,3 +759,90 @@ TEST_CASE("batch export: more than 50,000 lines go into files of at most 50,000,
     CHECK(batches[0].lines == 50000);
     CHECK(batches[1].part == 1);
 }
+
+namespace {
+
+// Series answers that depend on the prompt and the trial's seed: 40 steps of numbers,
+// now and then a malformed one or a short answer, so decoding and DTW are compared too.
+FakeAnswer SeriesAnswers(const json& body, bool chat) {
+    std::uint64_t h = StableHash64(PromptOf(body) + "/" + std::to_string(body.value("seed", 0)));
+    const int steps = h % 5 == 0 ? 25 : 40;
+    std::string text;
+    for (int i = 0; i < steps; ++i) {
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        text += (h >> 60) == 3 ? "x9," : std::to_string((h >> 33) % 101) + ",";
+    }
+    json choice = {{"index", 0}, {"finish_reason", "stop"}};
+    if (chat) choice["message"] = {{"role", "assistant"}, {"content", text}};
+    else choice["text"] = text;
+    return {200,
+            {{"id", "cmpl-s"},
+             {"object", chat ? "chat.completion" : "text_completion"},
+             {"choices", json::array({choice})},
+             {"usage", {{"prompt_tokens", 120}, {"completion_tokens", steps * 2}, {"total_tokens", 120 + steps * 2}}}}};
+}
+
+}  // namespace
+
+TEST_CASE("batch: a sinusoid run exported, run by a fake run-batch, imported equals the live run and its table") {
+    TempDir dir;
+    gpm::testing::FakeOpenAiServer server;
+    ServeAnswers(server, SeriesAnswers);
+    const std::vector<std::string> options{"--family", "sin,decay", "--periods", "3,5", "--trials", "3", "--seed", "7",
+                                           "--temperature", "0.5", "--model", "openai:test-model", "--base-url",
+                                           server.BaseUrl(), "--server", "vllm", "--quiet"};
+    auto live = std::vector<std::string>{"eval", "sinusoid"};
+    live.insert(live.end(), options.begin(), options.end());
+    for (const std::string& a : std::vector<std::string>{"--store", dir / "live.sqlite"}) live.push_back(a);
+    const auto r_live = RunGpm(live, dir.Path(), kEnv);
+    INFO(r_live.err);
+    REQUIRE(r_live.code == 0);
+    auto exp = std::vector<std::string>{"batch", "export", "sinusoid"};
+    exp.insert(exp.end(), options.begin(), options.end());
+    for (const std::string& a : std::vector<std::string>{"--store", dir / "batch.sqlite", "--out", dir / "s.jsonl"})
+        exp.push_back(a);
+    const auto r_exp = RunGpm(exp, dir.Path(), kEnv);
+    INFO(r_exp.err);
+    REQUIRE(r_exp.code == 0);
+    const std::string id = RunIdOf(r_exp.out);
+    // 2 families x 2 periods x 3 trials; each line is the request the live client sent.
+    CHECK(gpm::testing::RunFakeBatch(dir / "s.jsonl", dir / "r.jsonl", SeriesAnswers) == 12);
+    for (const std::string& line : Lines(ReadText(dir / "s.jsonl"))) {
+        const json request = json::parse(line);
+        CHECK(request.at("url") == "/v1/completions");
+        CHECK(request.at("body").at("temperature") == 0.5);
+    }
+    const auto r_imp = RunGpm({"batch", "import", "--run", id, "--store", dir / "batch.sqlite", dir / "r.jsonl"},
+                              dir.Path(), kEnv);
+    INFO(r_imp.err);
+    REQUIRE(r_imp.code == 0);
+    {
+        ExperimentStore a(dir / "live.sqlite"), b(dir / "batch.sqlite");
+        const auto live_results = a.Results(a.FindRun("last")->id);
+        const auto batch_results = b.Results(id);
+        REQUIRE(live_results.size() == 12);
+        REQUIRE(batch_results.size() == 12);
+        int undecoded = 0;
+        for (size_t i = 0; i < live_results.size(); ++i) {
+            CHECK(Comparable(batch_results[i]) == Comparable(live_results[i]));
+            CHECK(batch_results[i].score.has_value());
+            undecoded += !live_results[i].decode_error.empty();
+        }
+        CHECK(undecoded > 0);  // some answers short or malformed, so the decoder is compared too
+        CHECK(b.FindRun(id)->status == kRunFinished);
+    }
+    // The imported run's table, printed by a resume that has nothing left to ask.
+    server.SetBehaviour([](int, const httplib::Request&, httplib::Response& response) { response.status = 500; });
+    const auto r_table = RunGpm({"eval", "sinusoid", "--quiet", "--store", dir / "batch.sqlite", "--resume", id},
+                                dir.Path(), kEnv);
+    INFO(r_table.err);
+    REQUIRE(r_table.code == 0);
+    const auto rows = [](const std::string& out) {
+        std::vector<std::string> kept;
+        for (const std::string& line : Lines(out))
+            if (line.rfind("openai:test-model", 0) == 0) kept.push_back(line);
+        return kept;
+    };
+    CHECK(rows(r_table.out).size() == 4);
+    CHECK(rows(r_table.out) == rows(r_live.out));
+}
