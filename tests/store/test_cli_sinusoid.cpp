@@ -211,3 +211,50 @@ TEST_CASE("eval sinusoid --resume refuses another family's run and other options
     CHECK(r.code == 2);
     CHECK(r.err.find("--periods: 3 is given twice") != std::string::npos);
 }
+
+TEST_CASE("eval sinusoid: Ctrl+C stores what finished and exits 130; --resume last gives the uninterrupted table") {
+    TempDir dir;
+    const std::vector<std::string> args = {"--family", "sin,xsin,decay", "--periods", "3,5", "--trials", "6",
+                                           "--model", "builtin:ngram"};
+    std::vector<std::string> reference_args = {"eval", "sinusoid", "--quiet", "--store", dir / "ref.sqlite"};
+    reference_args.insert(reference_args.end(), args.begin(), args.end());
+    const RunResult reference = RunGpm(reference_args, dir.Path());
+    REQUIRE(reference.code == 0);
+
+    const std::string store_path = dir / "s.sqlite";
+    std::vector<std::string> all = {"eval", "sinusoid", "--quiet", "--store", store_path, "--no-cache"};
+    all.insert(all.end(), args.begin(), args.end());
+    gpm::test::Child child(all, {{"GPM_TEST_MODEL_DELAY_MS", "20"}}, dir.Path(), "interrupted");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    for (bool sent = false; !sent;) {
+        REQUIRE_MESSAGE(child.Running(), "the sweep ended before the chosen point");
+        REQUIRE(std::chrono::steady_clock::now() < deadline);
+        {
+            gpm::ExperimentStore store(store_path);
+            const std::vector<gpm::RunListing> runs = store.ListRuns();
+            if (!runs.empty() && runs[0].stats.done >= 8) {
+                child.Signal(SIGINT);
+                sent = true;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    CHECK(child.Wait() == 130);
+    CHECK(child.Stdout().find("cancelled after") != std::string::npos);
+    CHECK(child.Stdout().find("gpm eval sinusoid --resume ") != std::string::npos);
+    {
+        gpm::ExperimentStore store(store_path);
+        const std::vector<gpm::RunListing> runs = store.ListRuns();
+        REQUIRE(runs.size() == 1);
+        CHECK(runs[0].run.status == gpm::kRunCancelled);
+        CHECK(runs[0].stats.done < 36);
+    }
+    const RunResult resumed = RunGpm({"eval", "sinusoid", "--quiet", "--store", store_path, "--resume", "last"}, dir.Path());
+    REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+    CHECK(RowsOf(resumed.out, "builtin:ngram") == RowsOf(reference.out, "builtin:ngram"));
+    CHECK(RowsOf(resumed.out, "builtin:ngram").size() == 6);
+    CHECK(resumed.out.find("from earlier attempts") != std::string::npos);
+    gpm::ExperimentStore store(store_path);
+    CHECK(store.ListRuns()[0].run.status == gpm::kRunFinished);
+    CHECK(store.ListRuns()[0].stats.done == 36);
+}
