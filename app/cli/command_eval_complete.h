@@ -8,7 +8,8 @@
 //
 // Bad values give one line on stderr and exit code 2. `eval sinusoid` stores one run
 // per model in the experiment store (family "sinusoid", app/sweep/sinusoid_run.h):
-// --store, --resume RUN, --no-cache, --concurrency; the same options make
+// --store, --resume RUN, --no-cache, --concurrency, --context; the same options (but
+// --context) make
 // `gpm batch export sinusoid` (command_eval_sinusoid.cpp).
 #include "app/cli/registry.h"
 

@@ -25,7 +25,10 @@
 #include "app/cli/output_guard.h"
 #include "app/cli/progress_line.h"
 #include "app/cli/sweep_report.h"
+#include "app/models/context_budget.h"
+#include "app/models/llm/openai_model.h"
 #include "app/models/model_chain.h"
+#include "app/sources/tokenizer_source.h"
 #include "app/sweep/sinusoid_run.h"
 #include "tasks/core/error.h"
 #include "tasks/model/builtin_models.h"
@@ -47,6 +50,12 @@ struct SinusoidOptions {
     std::string resume;   // a sinusoid run id or "last"
     bool no_cache = false;
     bool quiet = false;
+    // --context N|server (eval only): prompts leaving fewer than `reserve` tokens are
+    // stored as over context, not sent; counted with --tokenizer or --encoding.
+    int context = 0;
+    bool context_from_server = false;
+    int reserve = 1000;
+    std::string encoding = "p50k_base", tokenizer;
     std::vector<std::string> given;  // the options on the command line ("--family", ...)
 };
 
@@ -183,19 +192,15 @@ std::vector<double> FitMedians(const SinusoidRun& run, ProgressLine& progress, s
 }
 
 // The rows of one model's run, from what it holds.
-std::vector<TrialSummary> PrintRows(const SinusoidRun& run, const std::vector<ResultRecord>& results,
+void PrintRows(const SinusoidRun& run, const std::vector<ResultRecord>& results,
                                     const std::vector<double>& fit_median) {
-    std::vector<TrialSummary> summaries;
     for (size_t i = 0; i < run.settings.size(); ++i) {
         const SinusoidSetting& s = run.settings[i];
-        const TrialSummary summary = Summarise(SinusoidSettingTrials(run, i, results));
         char setting[64];
         std::snprintf(setting, sizeof setting, "%-6s %g", SinusoidFamilyName(s.family), s.periods);
-        PrintRow(run.spec.model.name, setting, summary, fit_median[i]);
-        summaries.push_back(summary);
+        PrintRow(run.spec.model.name, setting, Summarise(SinusoidSettingTrials(run, i, results)), fit_median[i]);
     }
     std::fflush(stdout);
-    return summaries;
 }
 
 // ---- running one model --------------------------------------------------------------
@@ -204,6 +209,7 @@ struct ModelRun {
     SinusoidRun run;
     std::vector<ResultRecord> stored;  // results it had before this command
     std::unique_ptr<SweepModelChain> chain;
+    int context = 0;  // tokens (--context), 0 = not checked
 };
 
 struct Ended {
@@ -211,10 +217,15 @@ struct Ended {
     bool go_on = true;  // false: cancelled or the server was lost
 };
 
-Ended RunOne(ModelRun& m, const SinusoidOptions& o, ExperimentStore& store, const std::vector<double>& fit_median,
-             ProgressLine& progress, std::vector<TrialSummary>& summaries, int* code) {
+Ended RunOne(ModelRun& m, const SinusoidOptions& o, ExperimentStore& store, const std::shared_ptr<const Tokenizer>& counter,
+             const std::vector<double>& fit_median, ProgressLine& progress, std::vector<TrialSummary>& summaries,
+             int* code) {
     SinusoidRun& run = m.run;
     const ModelSpec& spec = run.spec.model;
+    // Over --context: refused before sending, stored as the trial's outcome.
+    std::unique_ptr<ContextBudgetModel> budget;
+    if (m.context > 0) budget = std::make_unique<ContextBudgetModel>(m.chain->Get(), counter, m.context, o.reserve);
+    Model& model = budget ? static_cast<Model&>(*budget) : m.chain->Get();
     SweepControl control;
     control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(spec);
     control.cancel = &InterruptScope::Flag();
@@ -225,13 +236,15 @@ Ended RunOne(ModelRun& m, const SinusoidOptions& o, ExperimentStore& store, cons
                       done >= run.Total());
     };
     FirstErrors first_errors(kCommand);
-    control.on_error = [&](const ResultRecord& r) { first_errors.Note(r); };
+    control.on_error = [&](const ResultRecord& r) {
+        if (r.finish_reason != kOverContext) first_errors.Note(r);
+    };
     control.on_server_lost = [&] { m.chain->Base().Cancel(); };
     std::string status;
     SweepProgress swept;
     try {
         InterruptScope interrupt(kCommand, [&] { m.chain->Base().Cancel(); });
-        status = RunSinusoidRun(run, m.chain->Get(), &store, control, m.stored, &swept);
+        status = RunSinusoidRun(run, model, &store, control, m.stored, &swept);
     } catch (const std::exception& e) {
         progress.Clear();
         std::fprintf(stderr, "%s: %s\n", kCommand, e.what());
@@ -240,14 +253,32 @@ Ended RunOne(ModelRun& m, const SinusoidOptions& o, ExperimentStore& store, cons
     }
     progress.Clear();
     const std::vector<ResultRecord> results = store.Results(run.run.id);
-    for (const TrialSummary& s : PrintRows(run, results, fit_median)) summaries.push_back(s);
-    int model_errors = 0;
-    for (const ResultRecord& r : results) model_errors += !r.error.empty();
+    PrintRows(run, results, fit_median);
+    // What the exit code counts, per setting: trials sent, and those that failed (a
+    // trial over --context was not sent, so it is neither).
+    std::vector<TrialSummary> sent(run.settings.size());
+    int model_errors = 0, over_context = 0;
+    for (const ResultRecord& r : results) {
+        const long n = run.ItemIndex(r.item_key);
+        if (n < 0) continue;
+        TrialSummary& s = sent[static_cast<size_t>(n) / static_cast<size_t>(run.spec.settings.trials)];
+        if (r.finish_reason == kOverContext) {
+            ++over_context;
+            continue;
+        }
+        ++s.trials;
+        s.model_errors += !r.error.empty();
+        model_errors += !r.error.empty();
+    }
+    summaries.insert(summaries.end(), sent.begin(), sent.end());
     Ended ended;
     char line[512];
     std::snprintf(line, sizeof line, "stored: run %s (%s, %s, %zu of %d trials) in %s", run.run.id.c_str(), spec.name.c_str(),
                   status.c_str(), results.size(), run.Total(), store.Path().c_str());
     ended.line = line;
+    if (m.context > 0 || over_context > 0)
+        ended.line += "\n  over context " + std::to_string(over_context) + " trials (not sent, counted under errors; " +
+                      std::to_string(m.context) + " tokens with " + std::to_string(o.reserve) + " left for the answer)";
     if (m.chain->Cache().Hits() > 0 || !m.stored.empty())
         ended.line += "\n  from earlier attempts " + std::to_string(m.stored.size()) + "   from the cache " +
                       std::to_string(m.chain->Cache().Hits());
@@ -315,6 +346,25 @@ int RunSinusoid(const SinusoidOptions& o) {
                 runs.push_back(std::move(m));
             }
         }
+        // The prompt counter and each model's context, before any run is stored.
+        std::shared_ptr<const Tokenizer> counter;
+        if (o.context > 0 || o.context_from_server) {
+            std::string error;
+            counter = LoadTokenizerChoice(o.tokenizer, o.encoding, &error);
+            if (!counter) throw InputError("--context: " + error);
+            for (ModelRun& m : runs) {
+                m.context = o.context;
+                if (!o.context_from_server) continue;
+                auto* server = dynamic_cast<OpenAiModel*>(&m.chain->Base());
+                if (!server)
+                    throw InputError("--context server needs a server model (openai:MODEL), not " + m.run.spec.model.name);
+                const ContextLengthResult length = server->ContextLength();
+                if (!length.ok()) throw InputError("--context server: " + length.error);
+                m.context = length.tokens;
+                std::fprintf(stderr, "%s: %s: context %d tokens, from the server's %s\n", kCommand,
+                             m.run.spec.model.name.c_str(), m.context, length.source.c_str());
+            }
+        }
         PrintTitle(spec);
         // The baseline's settings, then each model's trials: a progress line on a terminal.
         ProgressLine progress(o.quiet);
@@ -331,7 +381,7 @@ int RunSinusoid(const SinusoidOptions& o) {
                 m.run = CreateSinusoidRun(store, m.run.spec, "--");
             }
             ran.push_back(m.run.spec.model.name);
-            const Ended e = RunOne(m, o, store, fit_median, progress, summaries, &code);
+            const Ended e = RunOne(m, o, store, counter, fit_median, progress, summaries, &code);
             if (!e.line.empty()) ended.push_back(e.line);
             if (!e.go_on) break;
         }
@@ -434,6 +484,28 @@ void AddEvalSinusoidCommands(CliRegistry& cli) {
     auto sinusoid = std::make_shared<SinusoidOptions>();
     CLI::App* s = cli.eval->add_subcommand("sinusoid", "Sequence completion of sinusoids (DTW per model and setting)");
     AddSinusoidOptions(s, sinusoid);
+    s->add_option_function<std::string>(
+         "--context",
+         [sinusoid](const std::string& value) {
+             sinusoid->context_from_server = value == "server";
+             if (!sinusoid->context_from_server) sinusoid->context = std::stoi(value);
+         },
+         "Context length, or \"server\" to ask the server: prompts leaving fewer than --reserve tokens are stored as "
+         "over context, not sent")
+        ->type_name("N|server")
+        ->check([](const std::string& value) -> std::string {
+            if (value == "server") return "";
+            if (value.empty() || value.size() > 9 || value.find_first_not_of("0123456789") != std::string::npos ||
+                std::stoi(value) < 1)
+                return "expected a number of tokens 1..100000000 or server, got \"" + value + "\"";
+            return "";
+        });
+    s->add_option("--reserve", sinusoid->reserve, "Tokens left for the answer under --context")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100000000));
+    s->add_option("--encoding", sinusoid->encoding, "Encoding that counts prompt tokens for --context")->capture_default_str();
+    s->add_option("--tokenizer", sinusoid->tokenizer, "Tokenizer file that counts prompt tokens, instead of --encoding")
+        ->check(CLI::ExistingFile);
     cli.OnRun(s, [sinusoid, s] {
         sinusoid->given = GivenOptions(*s);
         return RunSinusoid(*sinusoid);

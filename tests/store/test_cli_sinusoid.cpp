@@ -11,12 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/sources/tokenizer_source.h"
 #include "app/store/experiment_store.h"
 #include "app/store/stable_hash.h"
 #include "app/sweep/sinusoid_run.h"
 #include "tasks/complete/series_tasks.h"
 #include "tasks/model/builtin_models.h"
 #include "store_test_support.h"
+#include "tests/skip.h"
 
 using gpm::test::RunGpm;
 using gpm::test::RunResult;
@@ -257,4 +259,35 @@ TEST_CASE("eval sinusoid: Ctrl+C stores what finished and exits 130; --resume la
     gpm::ExperimentStore store(store_path);
     CHECK(store.ListRuns()[0].run.status == gpm::kRunFinished);
     CHECK(store.ListRuns()[0].stats.done == 36);
+}
+
+TEST_CASE("eval sinusoid --context: prompts that leave too little room are stored as over context, not sent") {
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
+    TempDir dir;
+    // 3 periods of context (60 values) fit 150 p50k tokens, 5 periods (100 values) do not.
+    const RunResult r = Sinusoid({"--periods", "3,5", "--trials", "2", "--model", "builtin:ngram", "--context", "1150",
+                                  "--reserve", "1000", "--encoding", "p50k_base"},
+                                 dir, false);
+    INFO(r.err);
+    REQUIRE(r.code == 0);  // refusals are not model errors
+    CHECK(r.out.find("over context 2 trials") != std::string::npos);
+    const auto rows = RowsOf(r.out, "builtin:ngram");
+    REQUIRE(rows.count("sin 3"));
+    REQUIRE(rows.count("sin 5"));
+    CHECK(rows.at("sin 3")[0] == "2/2");
+    CHECK(rows.at("sin 5")[0] == "0/2");
+    gpm::ExperimentStore store(dir / "s.sqlite");
+    int refused = 0;
+    for (const gpm::ResultRecord& result : store.Results(store.FindRun("last")->id)) {
+        if (result.finish_reason != "over_context") continue;
+        ++refused;
+        CHECK(result.item_key.rfind("sin/p5/", 0) == 0);
+        CHECK(result.error.find("prompt tokens + 1000 for the answer > 1150") != std::string::npos);
+        CHECK(result.completion.empty());
+    }
+    CHECK(refused == 2);
+    const RunResult bad = Sinusoid({"--context", "1200", "--encoding", "no_such_encoding"}, dir, false);
+    CHECK(bad.code == 2);
+    CHECK(gpm::test::LineCount(bad.err) == 1);
+    CHECK(bad.err.find("no_such_encoding") != std::string::npos);
 }
