@@ -196,7 +196,11 @@ nlohmann::json SinusoidView::SaveState() const {
     j["range_max"] = m_params.range.hi;
     WriteRunFields(j, m_model, m_settings);
     j["run"] = m_run_on_open;
-    if (!m_stored_run.empty()) j["stored"] = {{"run", m_stored_run}, {"trial", m_stored_trial}};
+    // Until Run replaced the stored trials with new ones.
+    bool stored_shown = !m_stored_run.empty() && m_trials.size() == m_stored_completions.size();
+    for (size_t i = 0; stored_shown && i < m_trials.size(); ++i)
+        stored_shown = m_trials[i].completion.text == m_stored_completions[i];
+    if (stored_shown) j["stored"] = {{"run", m_stored_run}, {"trial", m_stored_trial}};
     return j;
 }
 
@@ -237,6 +241,7 @@ void SinusoidView::LoadState(JsonFields& f) {
     m_stored_run = stored_run;
     m_stored_trial = stored_trial;
     m_stored_pending = !stored_run.empty();
+    m_stored_completions.clear();
     Refresh();
 }
 
@@ -262,6 +267,8 @@ void SinusoidView::Tick(ViewHost& host) {
         m_stored_pending = false;
         m_trials = SinusoidSettingTrials(run, static_cast<size_t>(setting), store->Results(record->id));
         m_trials_model = m_model;
+        m_stored_completions.clear();
+        for (const TrialResult& t : m_trials) m_stored_completions.push_back(t.completion.text);
         m_selected = -1;
         for (size_t i = 0; i < m_trials.size(); ++i)
             if (m_trials[i].trial == m_stored_trial) m_selected = static_cast<int>(i);

@@ -58,11 +58,13 @@ private:
 
     widgets::PlotState m_plot;
 
-    // The stored trials the scene asked for: run id ("" = none), trial, and whether
-    // they are still to be read from the store.
+    // The stored trials the scene asked for: run id ("" = none), trial, whether they
+    // are still to be read from the store, and their completions (a saved scene names
+    // the run only while they are the trials shown).
     std::string m_stored_run;
     int m_stored_trial = 0;
     bool m_stored_pending = false;
+    std::vector<std::string> m_stored_completions;
 };
 
 }  // namespace gpm

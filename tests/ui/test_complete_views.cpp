@@ -154,6 +154,33 @@ TEST_CASE("sinusoid view: a scene's stored trials come from the store, with the 
         }
         CHECK(ui.wb->StateForSaving().views.at("sinusoid").at("stored") == nlohmann::json{{"run", run_id}, {"trial", 2}});
     }
+    // A run of builtin:sinefit whose stored trials builtin:ngram answered: Run asks
+    // sinefit again, and the saved scene no longer names the run.
+    {
+        gpm::ExperimentStore store(gpm::ResolveStorePath(""));
+        gpm::SinusoidRunSpec spec;
+        spec.model.name = "builtin:sinefit";
+        spec.families = {gpm::SinusoidFamily::XSin};
+        spec.periods = {4};
+        spec.settings.trials = 2;
+        const gpm::SinusoidRun run = gpm::CreateSinusoidRun(store, spec);
+        run_id = run.run.id;
+        auto answerer = gpm::CreateBuiltinModel("builtin:ngram");
+        for (size_t n = 0; n < 2; ++n) {
+            gpm::ResultRecord r = gpm::RunSinusoidItem(run, n, *answerer);
+            r.run_id = run_id;
+            REQUIRE(store.InsertResult(r));
+        }
+    }
+    {
+        UiDriver ui(ViewState("sinusoid", {{"family", "xsin"}, {"context_periods", 4}, {"stored", {{"run", run_id}}}}));
+        auto* view = Find<gpm::SinusoidView>(ui, "sinusoid");
+        REQUIRE(view->Trials().size() == 2);
+        CHECK(ui.wb->StateForSaving().views.at("sinusoid").contains("stored"));
+        ui.Click("sinusoid/run");
+        REQUIRE(view->Trials().size() == 2);
+        CHECK_FALSE(ui.wb->StateForSaving().views.at("sinusoid").contains("stored"));
+    }
     // A setting the run does not have is said, and nothing is shown.
     UiDriver other(ViewState("sinusoid", {{"family", "sin"}, {"context_periods", 4}, {"stored", {{"run", run_id}}}}));
     CHECK(Find<gpm::SinusoidView>(other, "sinusoid")->Trials().empty());
