@@ -324,6 +324,14 @@ int RunSinusoid(const SinusoidOptions& o) {
         if (!o.resume.empty()) {
             ModelRun m{ResumedRun(o, store), {}, nullptr};
             m.stored = store.Results(m.run.run.id);
+            // Trials asked with another prompt than the run makes now are asked again.
+            if (const std::vector<std::string> stale = SinusoidStaleKeys(m.run, m.stored); !stale.empty()) {
+                store.DeleteResults(m.run.run.id, stale);
+                m.stored = store.Results(m.run.run.id);
+                std::fprintf(stderr, "%s: warning: run %s: %zu stored trials were asked with other prompts than this "
+                             "program writes (first %s): asked again\n", kCommand, m.run.run.id.c_str(), stale.size(),
+                             stale.front().c_str());
+            }
             spec = m.run.spec;
             ModelSpec model = spec.model;
             if (!IsBuiltinModel(model))

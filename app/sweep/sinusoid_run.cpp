@@ -250,6 +250,18 @@ ResultRecord RunSinusoidItem(const SinusoidRun& run, size_t item, Model& model) 
     return record;
 }
 
+std::vector<std::string> SinusoidStaleKeys(const SinusoidRun& run, const std::vector<ResultRecord>& results) {
+    std::vector<std::string> hashes;
+    for (const SinusoidSetting& s : run.settings) hashes.push_back(HashHex(StableHash64(s.prompt)));
+    std::vector<std::string> stale;
+    for (const ResultRecord& r : results) {
+        const long n = run.ItemIndex(r.item_key);
+        if (n >= 0 && r.prompt_hash != hashes[static_cast<size_t>(n) / static_cast<size_t>(run.spec.settings.trials)])
+            stale.push_back(r.item_key);
+    }
+    return stale;
+}
+
 // ---- the sweep ----------------------------------------------------------------------
 
 std::string RunSinusoidRun(SinusoidRun& run, Model& model, ExperimentStore* store, const SweepControl& control,

@@ -78,6 +78,10 @@ SinusoidRun CreateSinusoidRun(ExperimentStore& store, const SinusoidRunSpec& spe
 // sinusoid run or its settings are damaged.
 SinusoidRun ReopenSinusoidRun(const RunRecord& record);
 
+// The stored results whose prompt is not the one the run makes now (their prompt hash
+// differs: a program that writes the series otherwise): a resume asks them again.
+std::vector<std::string> SinusoidStaleKeys(const SinusoidRun& run, const std::vector<ResultRecord>& results);
+
 // One trial as it will be stored.
 ResultRecord RunSinusoidItem(const SinusoidRun& run, size_t item, Model& model);
 

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <sqlite3.h>
+
 #include <nlohmann/json.hpp>
 
 #include "app/sources/tokenizer_source.h"
@@ -169,11 +171,22 @@ TEST_CASE("eval sinusoid --resume finishes a cancelled run with the uninterrupte
         CHECK(store.DeleteResults(run_id, {"sin/p3/t1", "xsin/p5/t0", "xsin/p5/t2"}) == 3);
         store.SetRunStatus(run_id, gpm::kRunCancelled);
     }
+    {
+        // A trial asked with another prompt (as a program that wrote the series otherwise would have).
+        sqlite3* db = nullptr;
+        REQUIRE(sqlite3_open((dir / "s.sqlite").c_str(), &db) == SQLITE_OK);
+        REQUIRE(sqlite3_exec(db, "UPDATE results SET prompt_hash = '0000', completion = 'x' WHERE item_key = 'sin/p5/t2'",
+                             nullptr, nullptr, nullptr) == SQLITE_OK);
+        CHECK(sqlite3_changes(db) == 2);  // one per model's run
+        sqlite3_close(db);
+    }
     const RunResult resumed = Sinusoid({"--resume", run_id}, dir, false);
     REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+    CHECK(resumed.err.find("1 stored trials were asked with other prompts than this program writes (first sin/p5/t2)") !=
+          std::string::npos);
     const std::string model = gpm::ExperimentStore(dir / "s.sqlite").FindRun(run_id)->model;
     CHECK(RowsOf(resumed.out, model) == RowsOf(reference.out, model));
-    CHECK(resumed.out.find("from earlier attempts 9") != std::string::npos);
+    CHECK(resumed.out.find("from earlier attempts 8") != std::string::npos);
     CHECK(resumed.out.find("(" + model + ", finished, 12 of 12 trials)") != std::string::npos);
 
     // The same command again: new runs, every trial from the completion cache.
