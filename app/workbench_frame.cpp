@@ -9,6 +9,7 @@
 
 #include "app/store/experiment_store.h"
 #include "app/ui/keys.h"
+#include "app/ui/text.h"
 #include "app/version.h"
 #include "app/panels/panels.h"
 #include "app/ui/symbols.h"
@@ -236,12 +237,17 @@ void Workbench::DrawStatusBar() {
             break;
         }
     }
-    ImGui::TextDisabled("%s", m_status.empty() ? "F1: keyboard shortcuts" : m_status.c_str());
     const View* view = ActiveView();
     const std::string own = view ? view->OwnModel() : "";
     const std::string right = (own.empty() ? m_state.model.name : own) + "  |  " + m_catalog.data_label;
-    ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20.0f, ImGui::GetWindowWidth() - ImGui::CalcTextSize(right.c_str()).x - 16.0f));
-    ImGui::TextDisabled("%s", right.c_str());
+    // The model and data on the right keep their place; the message is cut before them.
+    const float right_x = std::max(ImGui::GetCursorPosX() + 120.0f, ImGui::GetWindowWidth() - ImGui::CalcTextSize(right.c_str()).x - 16.0f);
+    const std::string status = m_status.empty() ? "F1: keyboard shortcuts" : m_status;
+    const std::string shown = ui::FitText(status, right_x - ImGui::GetCursorPosX() - 20.0f);
+    ImGui::TextDisabled("%s", shown.c_str());
+    if (shown != status && ImGui::IsItemHovered()) widgets::Tooltip("%s", status.c_str());
+    ImGui::SameLine(right_x);
+    ImGui::TextDisabled("%s", ui::FitText(right, ImGui::GetWindowWidth() - right_x - 8.0f).c_str());
 }
 
 void Workbench::Frame() {

@@ -267,6 +267,9 @@ void SinusoidView::Tick(ViewHost& host) {
         m_stored_pending = false;
         m_trials = SinusoidSettingTrials(run, static_cast<size_t>(setting), store->Results(record->id));
         m_trials_model = m_model;
+        m_trials_origin = {record->model, record->server};
+        m_trials_settings = m_settings;
+        m_trials_run = record->id;
         m_stored_completions.clear();
         for (const TrialResult& t : m_trials) m_stored_completions.push_back(t.completion.text);
         m_selected = -1;

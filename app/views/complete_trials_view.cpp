@@ -7,6 +7,7 @@
 #include "app/ui/header.h"
 #include "app/ui/text.h"
 #include "tasks/complete/completion_run.h"
+#include "widgets/tooltip.h"
 
 namespace gpm {
 
@@ -34,6 +35,7 @@ void SeriesTrialsView::Run(ViewHost& host) {
     m_trials_model = m_model;
     m_trials_origin = OriginOf(SpecOf(host));
     m_trials_settings = m_settings;
+    m_trials_run.clear();
     const std::string problem = m_runner.Start(host, m_model, m_task, m_settings);
     if (!problem.empty()) {
         host.SetError(problem);
@@ -65,6 +67,7 @@ void SeriesTrialsView::DiscardTrials() {
     m_trials.clear();
     m_failure.clear();
     m_selected = -1;
+    m_trials_run.clear();
 }
 
 void SeriesTrialsView::DrawRunSections(ViewHost& host, int dims) {
@@ -95,10 +98,13 @@ bool SeriesTrialsView::DrawRunHeader(ViewHost& host, const std::string& title, c
         ImGui::ProgressBar(m_runner.Fraction(), ImVec2(-1, 0), label.c_str());
     } else if (!m_trials.empty()) {
         const std::string stale = StaleReason(host);
-        ImGui::TextColored(ui::kBlue, "%s", m_trials_model.c_str());
+        ImGui::TextColored(ui::kBlue, "%s", (m_trials_model + (m_trials_run.empty() ? "" : " \u00B7 run " + m_trials_run)).c_str());
         ImGui::SameLine();
-        if (stale.empty()) ImGui::TextUnformatted(SummaryLine(Summarise(m_trials)).c_str());
-        else ImGui::TextDisabled("%s", SummaryLine(Summarise(m_trials)).c_str());
+        const std::string summary = SummaryLine(Summarise(m_trials));
+        const std::string shown = ui::FitText(summary, ImGui::GetContentRegionAvail().x);
+        if (stale.empty()) ImGui::TextUnformatted(shown.c_str());
+        else ImGui::TextDisabled("%s", shown.c_str());
+        if (shown != summary && ImGui::IsItemHovered()) widgets::Tooltip("%s", summary.c_str());
         DrawStaleNote(stale, "F5 to run again", Name() + "/stale");
     } else {
         ImGui::TextDisabled("%s", idle.c_str());

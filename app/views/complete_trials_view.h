@@ -66,6 +66,7 @@ protected:
     std::string m_trials_model;  // the model that gave m_trials
     ModelOrigin m_trials_origin;           // ... with its server
     CompletionSettings m_trials_settings;  // ... and the settings it ran with
+    std::string m_trials_run;              // the stored run they were read from, "" = run here
     std::string m_failure;       // why the last run stopped early, or ""
     int m_selected = -1;
     complete_ui::FormatEdit m_format_edit;
