@@ -42,6 +42,9 @@ void Workbench::HandleShortcuts() {
     if (Pressed(keys::kF1)) m_help_popup = true;
     View* view = ActiveView();
     if (!view) return;
+    // A dialog (or an open menu) has the keys: its own Esc closes it, its fields take
+    // the letters, and the view under it waits.
+    if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) return;
     if (Pressed(keys::kF5) || (Ctrl() && Pressed(keys::kEnter))) view->Predict(*this);
     // Esc stops whatever runs, in every view: the first Esc is obeyed.
     if (!io.WantTextInput && Pressed(keys::kEscape)) CancelAll();

@@ -12,6 +12,7 @@
 #include "app/models/llm/openai_model.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/human_answer.h"
+#include "app/views/arc/task_editor.h"
 #include "tasks/prompt/merge_check.h"
 #include "tasks/prompt/tokenizer.h"
 #include "widgets/context_list.h"
@@ -66,6 +67,15 @@ struct HumanAnswerState {
     PaintTool tool;
 };
 
+// Edit > Edit task as a new task: the dialog's editor, tools, path and last error.
+struct TaskEditorState {
+    bool open = false;  // open the dialog on the next frame
+    std::optional<TaskEditor> editor;
+    PaintTool tool;
+    std::string path;
+    std::string error;
+};
+
 struct ArcPanelState {
     TokenView tokens;                    // the prompt pane's token view
     std::vector<std::string> encodings;  // installed encodings, looked up when the menu opens
@@ -86,6 +96,7 @@ struct ArcPanelState {
     std::vector<int> example_tokens;     // per train pair: its estimated tokens
     std::vector<RunListing> runs;        // the navigator's run menu, listed when it opens
     HumanAnswerState human;
+    TaskEditorState task_editor;
 };
 
 }  // namespace gpm

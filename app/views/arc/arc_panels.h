@@ -10,5 +10,7 @@ void DrawArcNavigator(ArcView& view, ViewHost& host);
 void DrawArcCanvas(ArcView& view, ViewHost& host);
 void DrawArcInspector(ArcView& view, ViewHost& host);
 void DrawArcPromptPane(ArcView& view, ViewHost& host);
+// Edit > Edit task as a new task (task_editor_dialog.cpp), while it is open.
+void DrawTaskEditorDialog(ArcView& view, ViewHost& host);
 
 }  // namespace gpm

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <optional>
 
 #include <imgui.h>
@@ -118,7 +119,10 @@ std::string ArcView::OpenTaskFolder(ViewHost& host, const std::string& dir, cons
 }
 
 void ArcView::DrawNavigator(ViewHost& host) { DrawArcNavigator(*this, host); }
-void ArcView::DrawCanvas(ViewHost& host) { DrawArcCanvas(*this, host); }
+void ArcView::DrawCanvas(ViewHost& host) {
+    DrawArcCanvas(*this, host);
+    DrawTaskEditorDialog(*this, host);
+}
 void ArcView::DrawInspector(ViewHost& host) { DrawArcInspector(*this, host); }
 void ArcView::DrawPromptPane(ViewHost& host) { DrawArcPromptPane(*this, host); }
 
@@ -458,6 +462,21 @@ void ArcView::RedoPromptEdit() {
 void ArcView::DrawEditMenu(ViewHost&) {
     if (ImGui::MenuItem("Undo prompt edit", "Ctrl+Z", false, CanUndoPromptEdit() && !Answering())) UndoPromptEdit();
     if (ImGui::MenuItem("Redo prompt edit", "Ctrl+Shift+Z", false, CanRedoPromptEdit() && !Answering())) RedoPromptEdit();
+    ImGui::Separator();
+    if (ImGui::MenuItem("Edit task as a new task...", nullptr, false, SelectedTask() != nullptr)) OpenTaskEditor();
+}
+
+void ArcView::OpenTaskEditor() {
+    const ArcTask* task = SelectedTask();
+    if (!task) return;
+    TaskEditorState& s = m_panels.task_editor;
+    s.editor.emplace(*task);
+    s.error.clear();
+    if (s.path.empty() || s.path.ends_with(".json"))
+        // In the working folder, not beside the task: the corpus's folders are not ours to write in.
+        std::error_code ec;
+        s.path = (std::filesystem::current_path(ec) / (task->id + "_edited.json")).string();
+    s.open = true;
 }
 
 // ---- answer yourself ------------------------------------------------------------------------

@@ -134,6 +134,8 @@ public:
     bool Answering() const { return m_panels.human.on; }
     // The editor of the selected test input while answering, else nullptr.
     GridEditor* AnswerEditor();
+    // Edit > Edit task as a new task: the dialog on the selected task's copy.
+    void OpenTaskEditor();
     // Scores the painted answers and stores them as a run of the model "human", as a
     // sweep would; returns why not ("" = stored and shown).
     std::string SubmitHumanAnswer(ViewHost& host);
