@@ -472,10 +472,11 @@ void ArcView::OpenTaskEditor() {
     TaskEditorState& s = m_panels.task_editor;
     s.editor.emplace(*task);
     s.error.clear();
-    if (s.path.empty() || s.path.ends_with(".json"))
+    if (s.path.empty() || s.path.ends_with(".json")) {
         // In the working folder, not beside the task: the corpus's folders are not ours to write in.
         std::error_code ec;
         s.path = (std::filesystem::current_path(ec) / (task->id + "_edited.json")).string();
+    }
     s.open = true;
 }
 
