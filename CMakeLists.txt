@@ -158,7 +158,8 @@ if(GPM_HTTP_TEST_SOURCES AND HTTPLIB_FOUND)
   target_link_libraries(gpm_http_tests PRIVATE gpm_app doctest::doctest PkgConfig::HTTPLIB)
   target_compile_options(gpm_http_tests PRIVATE ${GPM_WARNINGS})
   # test_eval_server runs the gpm executable against the loopback server.
-  target_compile_definitions(gpm_http_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GPM_EXE="$<TARGET_FILE:gpm>")
+  target_compile_definitions(gpm_http_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GPM_EXE="$<TARGET_FILE:gpm>"
+    GPM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(gpm_http_tests gpm)
   add_test(NAME http COMMAND gpm_http_tests)
   set_tests_properties(http PROPERTIES SKIP_RETURN_CODE 77)

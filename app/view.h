@@ -69,6 +69,11 @@ public:
     // The stored run whose results the view shows ("" = none): File > Export run
     // results writes it.
     virtual std::string ShownRunId() const { return ""; }
+    // Shows a stored run (after File > Import batch results); "" or why not. The
+    // default shows nothing and says where to look.
+    virtual std::string ShowStoredRun(ViewHost&, const std::string& id) {
+        return "run " + id + " is stored: its view's run list shows it";
+    }
     // The Edit menu's items (undo, redo of the view's edits); none by default.
     virtual void DrawEditMenu(ViewHost&) {}
     // The view's keys, listed first in the F1 dialog.

@@ -97,6 +97,7 @@ bool Workbench::AnyBusy() const {
 
 void Workbench::CancelAll() {
     for (auto& view : m_views) view->CancelRunning();
+    m_batch_import.Cancel();
 }
 
 std::string Workbench::ApplyScene(const AppState& scene) {

@@ -14,6 +14,7 @@
 #include "app/app_state.h"
 #include "app/models/model_factory.h"
 #include "app/models/request_log.h"
+#include "app/panels/batch_import.h"
 #include "app/panels/panel_state.h"
 #include "app/store/experiment_store.h"
 #include "app/view.h"
@@ -46,6 +47,7 @@ public:
     const std::vector<std::unique_ptr<View>>& Views() const { return m_views; }
     // The view shown (the first one if the state names none that exists).
     View* ActiveView() const;
+    BatchImportDialog& BatchImport() { return m_batch_import; }  // File > Import batch results
     // The view named `name`, or nullptr.
     View* FindView(const std::string& name) const;
 
@@ -130,6 +132,8 @@ private:
     WorkbenchFonts m_fonts;
     std::string m_error, m_status;
     std::unique_ptr<ExperimentStore> m_store;
+    // After the store: its job uses the store, so it ends (is destroyed) first.
+    BatchImportDialog m_batch_import;  // File > Import batch results
     std::shared_ptr<RequestLog> m_log = std::make_shared<RequestLog>();
     PanelState m_panels;
     bool m_synchronous = false;

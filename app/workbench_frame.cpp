@@ -69,6 +69,7 @@ void Workbench::DrawMenuBar() {
         const View* shown = ActiveView();
         if (ImGui::MenuItem("Export run results...", nullptr, false, shown && !shown->ShownRunId().empty()))
             m_results_popup = true;
+        if (ImGui::MenuItem("Import batch results...")) m_batch_import.Open(shown ? shown->ShownRunId() : "");
         ImGui::Separator();
         if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit_requested = true;
         ImGui::EndMenu();
@@ -184,6 +185,7 @@ void Workbench::DrawPopups() {
         }
         ImGui::EndPopup();
     }
+    m_batch_import.Draw(*this);
     for (const char* name : {"Open scene", "Save scene as"}) {
         if (ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
             ImGui::TextUnformatted(name[0] == 'O' ? "The scene file (JSON) to open:" : "Save the scene as (JSON):");

@@ -348,4 +348,28 @@ BatchImportReport ImportBatch(const BatchPlan& plan, ExperimentStore& store, con
     return report;
 }
 
+void RequireLinesOfRun(const std::vector<BatchOutputFile>& files, const std::vector<std::string>& paths,
+                       const std::string& run_id) {
+    for (size_t f = 0; f < files.size(); ++f) {
+        bool ours = files[f].lines.empty();
+        std::string other;
+        for (const BatchOutputLine& line : files[f].lines) {
+            if (BatchRunOf(line.custom_id) == run_id) ours = true;
+            else if (other.empty()) other = BatchRunOf(line.custom_id);
+        }
+        if (!ours)
+            throw InputError(paths[f] + ": its lines are results of " +
+                             (other.empty() ? std::string("no gpm run") : "run " + other) + ", not of run " + run_id);
+    }
+}
+
+std::string DescribeImport(const BatchImportReport& r, const std::string& run_id) {
+    std::string text = "imported " + std::to_string(r.imported) + " items (" + std::to_string(r.answers) + " answers, " +
+                       std::to_string(r.imported - r.answers) + " model errors), already present " +
+                       std::to_string(r.present) + ", pending " + std::to_string(r.pending);
+    if (r.unknown > 0) text += ", unknown ids " + std::to_string(r.unknown);
+    if (r.duplicates > 0) text += ", duplicate ids " + std::to_string(r.duplicates);
+    return text + "; run " + run_id + ": " + r.status;
+}
+
 }  // namespace gpm

@@ -72,6 +72,15 @@ struct BatchImportReport {
     std::string status;                     // the run's status after the import
 };
 
+// Throws InputError naming the file when one holds lines, but none of them of run
+// `run_id` (the wrong file, not an empty import). `paths[i]` names files[i].
+void RequireLinesOfRun(const std::vector<BatchOutputFile>& files, const std::vector<std::string>& paths,
+                       const std::string& run_id);
+
+// One line: "imported 12 items (10 answers, 2 model errors), already present 0,
+// pending 3; run ID: finished".
+std::string DescribeImport(const BatchImportReport& report, const std::string& run_id);
+
 // Imports the result lines of `files` (already parsed) into the plan's run.
 // Idempotent: an item stored with an answer is never replaced. Stops between items
 // when *cancel is set.

@@ -160,19 +160,7 @@ int RunBatchImport(const ImportOptions& o) {
             if (!files.back().truncated.empty()) truncated.push_back(files.back().truncated);
         }
         plan = OpenBatchPlan(store, o.run);
-        // A file with lines of other runs only is the wrong file, not an empty import.
-        for (size_t f = 0; f < files.size(); ++f) {
-            bool ours = files[f].lines.empty();
-            std::string other;
-            for (const BatchOutputLine& line : files[f].lines) {
-                if (BatchRunOf(line.custom_id) == plan.run.id) ours = true;
-                else if (other.empty()) other = BatchRunOf(line.custom_id);
-            }
-            if (!ours)
-                throw InputError(o.files[f] + ": its lines are results of " +
-                                 (other.empty() ? std::string("no gpm run") : "run " + other) + ", not of run " +
-                                 plan.run.id);
-        }
+        RequireLinesOfRun(files, o.files, plan.run.id);
     } catch (const InputError& e) {
         std::fprintf(stderr, "%s: %s\n", command, e.what());
         return kExitBadInput;

@@ -112,6 +112,7 @@ public:
     // Shows a stored ARC run over these tasks (by id or "last"); returns why not and
     // keeps the run shown before. "" clears the marks.
     std::string ShowRun(ViewHost& host, const std::string& id_or_last);
+    std::string ShowStoredRun(ViewHost& host, const std::string& id) override { return ShowRun(host, id); }
     // The stored ARC runs over these tasks, newest first (the navigator's run menu).
     std::vector<RunListing> RunsHere(ViewHost& host);
 
