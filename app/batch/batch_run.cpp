@@ -40,6 +40,7 @@ BatchPlan OpenBatchPlan(ExperimentStore& store, const std::string& run_id_or_las
         };
         plan.holds = sweep;
         plan.truncation_check = true;
+        plan.counter = sweep->spec.counter;
     } else if (run->family == "pcfg") {
         auto pcfg = std::make_shared<PcfgRun>(ReopenPcfgRun(*run));
         plan.run = pcfg->run;
@@ -213,9 +214,10 @@ struct Chain {
     Chain(Model& inner, ExperimentStore& store, const BatchPlan& plan, CachePolicy policy) {
         cache = std::make_unique<CachingModel>(inner, store, ServerLabel(plan.model), plan.model.endpoint, policy);
         std::string error;
-        // As `gpm eval arc` does without --context: left out quietly when not installed.
+        // With the run's own counter, as `gpm eval arc` does without --context: left out
+        // quietly when it is not installed here.
         if (plan.truncation_check)
-            if (auto counter = LoadTokenizerChoice("", "p50k_base", &error))
+            if (auto counter = LoadTokenizerSetting(plan.counter, &error))
                 check = std::make_unique<TruncationCheckModel>(*cache, counter);
     }
     Model& Top() { return check ? static_cast<Model&>(*check) : *cache; }

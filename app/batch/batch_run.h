@@ -36,6 +36,7 @@ struct BatchPlan {
     // The live sweep checks for prompts the server truncated (`gpm eval arc` does, with
     // the default encoding when it is installed; `gpm eval pcfg` does not).
     bool truncation_check = false;
+    std::string counter = "p50k_base";  // what counts the prompt's tokens: an encoding or a tokenizer file
     std::string warning;                                  // e.g. the ARC folder changed since
     std::shared_ptr<void> holds;                          // the sweep the functions refer to
 };

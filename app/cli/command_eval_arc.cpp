@@ -130,6 +130,8 @@ ArcSweepSpec SpecFromOptions(const EvalArcOptions& o, const std::string& alphabe
     spec.model.endpoint = o.endpoint;
     ApplyServerOptions(o.server, spec.model);
     spec.format = o.format;
+    // As LoadTokenizerChoice chooses: --tokenizer FILE over --encoding NAME.
+    spec.counter = o.tokenizer.empty() ? o.encoding : std::filesystem::absolute(o.tokenizer).lexically_normal().string();
     spec.alphabet = ParseAlphabetSpec(alphabet_spec);
     RequireUsableAlphabet(spec.alphabet, GridAlphabetRules(*FindGridFormat(o.format)), option + " " + alphabet_spec);
     // Scenes refuse the same: an eleventh token would be silently unused.

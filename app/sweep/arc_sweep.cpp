@@ -72,6 +72,7 @@ RunRecord RunRecordOf(const ArcSweepSpec& spec, const std::string& source_path, 
     params["limit"] = spec.limit;
     params["tasks"] = spec.task_ids;
     params["constrain"] = spec.constrain;
+    params["counter"] = spec.counter;
     if (!spec.constraint_warning.empty()) params["constraint_warning"] = spec.constraint_warning;
     run.parameters = params.dump();
     run.alphabet = json{{"name", spec.alphabet.Name()}, {"tokens", spec.alphabet.Tokens()}}.dump();
@@ -94,6 +95,7 @@ ArcSweepSpec SpecOf(const RunRecord& run) {
         // Runs stored before task lists existed have none: all tasks.
         if (params.contains("tasks")) spec.task_ids = params.at("tasks").get<std::vector<std::string>>();
         if (params.contains("constrain")) spec.constrain = params.at("constrain").get<bool>();
+        if (params.contains("counter")) spec.counter = params.at("counter").get<std::string>();
         if (params.contains("constraint_warning"))
             spec.constraint_warning = params.at("constraint_warning").get<std::string>();
         spec.model.name = run.model;

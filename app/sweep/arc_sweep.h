@@ -46,6 +46,10 @@ struct ArcSweepSpec {
     // Why the server cannot honour the constraint ("" when it can): stored with the run,
     // so that a constrained run that was not is never taken for one that was.
     std::string constraint_warning;
+    // What counts the prompt's tokens (an encoding name, or a tokenizer file's path):
+    // the check for prompts a server truncated, and --context. Stored, so that a batch
+    // import checks with the run's own counter. Runs stored before it: p50k_base.
+    std::string counter = "p50k_base";
     // max_tokens (0 = enough for the largest ARC answer), temperature, top_p, seed,
     // samples, logprobs.
     CompletionRequest params = [] {

@@ -3,6 +3,7 @@
 // ARC view with its marks; a file of another run is refused and nothing is stored.
 #include <doctest/doctest.h>
 
+#include "app/batch/batch_run.h"
 #include "app/store/experiment_store.h"
 #include "tests/http/batch_runner.h"
 #include "tests/store/store_test_support.h"
@@ -86,4 +87,20 @@ TEST_CASE("window: a results file of another run is refused, naming both runs, a
     CHECK(error.find("results of run " + first + ", not of run " + second) != std::string::npos);
     gpm::ExperimentStore store(store_path);
     CHECK(store.Results(second).empty());
+}
+
+TEST_CASE("a batch ARC run records what counts its prompts, and the import checks truncation with that counter") {
+    TempDir dir;
+    const std::string store_path = dir / "store.sqlite";
+    const auto r = RunGpm({"batch", "export", "arc", "--arc-dir", gpm::test::DemoArcDir(), "--model", "openai:test-model",
+                           "--base-url", "http://127.0.0.1:9/v1", "--server", "vllm", "--encoding", "cl100k_base",
+                           "--store", store_path, "--out", dir / "requests.jsonl", "--quiet"},
+                          dir.Path(), {{"GPM_STORE", store_path}});
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    gpm::ExperimentStore store(store_path);
+    const gpm::BatchPlan plan = gpm::OpenBatchPlan(store, RunIdOf(r.out));
+    CHECK(plan.truncation_check);
+    CHECK(plan.counter == "cl100k_base");
+    CHECK(json::parse(plan.run.parameters).at("counter") == "cl100k_base");
 }

@@ -517,6 +517,7 @@ std::string ArcView::SubmitHumanAnswer(ViewHost& host) {
     const ArcPromptSettings settings = CurrentSettings();
     spec.format = settings.format;
     spec.alphabet = settings.alphabet;
+    spec.counter = m_state.tokens.encoding;
     spec.task_ids = {task->id};
     try {
         ArcSweep sweep = CreateArcSweep(*store, spec);
@@ -568,6 +569,7 @@ void ArcView::StartEvaluateFiltered(ViewHost& host) {
     const ArcPromptSettings settings = CurrentSettings();
     spec.format = settings.format;
     spec.alphabet = settings.alphabet;  // every task uses its own pairs in file order
+    spec.counter = m_state.tokens.encoding;
     spec.params = SamplingParams(host.PanelModel());
     spec.params.samples = 1;
     spec.constrain = host.PanelModel().constrain;
@@ -624,7 +626,7 @@ void ArcView::StartSweep(ViewHost& host, std::shared_ptr<ArcSweep> sweep) {
     m_job.Start({.name = name, .total = sweep->Total(), .model = ChainModel(chain)},
                 [sweep, chain, store, concurrency, encoding, context, reserve](Job<ArcTaskResult>::Context& job) {
                     std::string missing;
-                    std::shared_ptr<const Tokenizer> counter = encoding.empty() ? nullptr : LoadEncoding(encoding, &missing);
+                    std::shared_ptr<const Tokenizer> counter = encoding.empty() ? nullptr : LoadTokenizerSetting(encoding, &missing);
                     // As `gpm eval arc --context`: a prompt over the budget is stored as
                     // not sent (over_context), never sent anyway.
                     std::optional<ContextBudgetModel> budget;
