@@ -200,7 +200,8 @@ void Workbench::DrawPopups() {
             if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
             std::error_code ec;
             const std::string& path = m_scene_browser.path;
-            if (ok && !path.empty() && !std::filesystem::is_directory(path, ec)) {
+            if (ok && std::filesystem::is_directory(path, ec)) widgets::OpenFolder(m_scene_browser, path);  // Enter on a folder
+            else if (ok && !path.empty()) {
                 m_path_input = path;
                 if (name[0] == 'O') OpenSceneFile(path);
                 else SaveSceneAs(path);

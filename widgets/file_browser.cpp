@@ -86,6 +86,8 @@ bool DrawFileBrowser(const char* id, FileBrowserState& s, const FileBrowserOptio
     return chosen;
 }
 
+void OpenFolder(FileBrowserState& state, const std::string& folder) { Open(state, folder); }
+
 bool BrowseButton(const char* id, std::string& path, const FileBrowserOptions& options) {
     // One browser state per button (by its ImGui id), kept for the session so that a
     // second Browse opens where the first one left.

@@ -30,6 +30,9 @@ struct FileBrowserOptions {
 // the field, or a double click on a file (a double click on a folder opens it).
 bool DrawFileBrowser(const char* id, FileBrowserState& state, const FileBrowserOptions& options);
 
+// Lists `folder` next (absolute, normalised), with it as the path.
+void OpenFolder(FileBrowserState& state, const std::string& folder);
+
 // A "Browse" button for a path field (drawn where the caller puts it) that opens the
 // browser in a dialog, at the folder of `path` (or the current directory). True on
 // the frame the user chose a file: `path` holds it. Cancel or Esc changes nothing.
