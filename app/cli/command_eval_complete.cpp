@@ -127,6 +127,7 @@ using namespace complete_cli;
 struct LoopsOptions {
     CommonOptions common;
     std::vector<std::string> styles = {"narrow", "medium", "wide"};
+    bool quiet = false;
 };
 
 struct SweepingOptions {
@@ -134,17 +135,42 @@ struct SweepingOptions {
     int demos = 30;
     std::vector<std::string> csv;
     double noise = 0.004, rate = 3.0;
+    bool quiet = false;
 };
 
-// Runs every trial of every task for one model; a progress line on a terminal.
-std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& model, const CompletionSettings& s) {
-    std::vector<TrialResult> all;
-    ProgressLine progress(false);
-    for (size_t i = 0; i < tasks.size(); ++i) {
-        for (TrialResult& t : RunTrials(tasks[i], model, s)) all.push_back(std::move(t));
-        progress.Show(model.Name() + ": " + std::to_string(i + 1) + " of " + std::to_string(tasks.size()) + " prompts",
-                      i + 1 == tasks.size());
+// Counts the trials of the whole command, every model's, on the progress line: on a
+// terminal, and every 5 s and at the end when piped (--quiet: none).
+class TrialProgress {
+public:
+    TrialProgress(bool quiet, size_t total) : m_line(quiet, ProgressLine::Piped::EveryFiveSeconds), m_total(total) {}
+    // Runs one task's trials, counting each as it ends.
+    std::vector<TrialResult> Run(const SeriesTask& task, Model& model, const CompletionSettings& s) {
+        return RunTrials(task, model, s, {}, [&](int) {
+            ++m_done;
+            m_line.Show(model.Name() + ": trial " + std::to_string(m_done) + " of " + std::to_string(m_total) + ", " +
+                            Seconds() + " s",
+                        m_done == m_total);
+        });
     }
+    // Before a table row: the row starts on a clean line.
+    void Clear() { m_line.Clear(); }
+
+private:
+    std::string Seconds() const {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.1f", m_line.Seconds());
+        return b;
+    }
+    ProgressLine m_line;
+    size_t m_total, m_done = 0;
+};
+
+// Runs every trial of every task for one model.
+std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& model, const CompletionSettings& s,
+                                TrialProgress& progress) {
+    std::vector<TrialResult> all;
+    for (const SeriesTask& task : tasks)
+        for (TrialResult& t : progress.Run(task, model, s)) all.push_back(std::move(t));
     progress.Clear();
     return all;
 }
@@ -162,11 +188,15 @@ int RunLoops(const LoopsOptions& o) {
                     settings.trials, o.common.seed);
         std::printf("DTW to the ground truth (lower is better; x-y steps, Euclidean cost)\n\n");
         PrintHeader("style");
+        std::fflush(stdout);
         std::vector<TrialSummary> summaries;
+        TrialProgress progress(o.quiet, models.size() * tasks.size() * static_cast<size_t>(settings.trials));
         for (auto& model : models)
             for (size_t i = 0; i < tasks.size(); ++i) {
-                const TrialSummary s = Summarise(RunTrials(tasks[i], *model, settings));
+                const TrialSummary s = Summarise(progress.Run(tasks[i], *model, settings));
+                progress.Clear();
                 PrintRow(model->Name(), o.styles[i], s);
+                std::fflush(stdout);
                 summaries.push_back(s);
             }
         return ExitFor(summaries);
@@ -207,10 +237,13 @@ int RunSweeping(const SweepingOptions& o) {
                     tasks.size(), settings.trials, settings.trials == 1 ? "" : "s");
         std::printf("DTW to the ground truth (lower is better), over every demonstration and trial\n\n");
         PrintHeader("demonstrations");
+        std::fflush(stdout);
         std::vector<TrialSummary> summaries;
+        TrialProgress progress(o.quiet, models.size() * tasks.size() * static_cast<size_t>(settings.trials));
         for (auto& model : models) {
-            const TrialSummary s = Summarise(RunAll(tasks, *model, settings));
+            const TrialSummary s = Summarise(RunAll(tasks, *model, settings, progress));
             PrintRow(model->Name(), synthetic ? "synthetic" : "csv", s);
+            std::fflush(stdout);
             summaries.push_back(s);
         }
         return ExitFor(summaries);
@@ -234,6 +267,7 @@ void AddEvalCompleteCommands(CliRegistry& cli) {
         ->delimiter(',')
         ->capture_default_str()
         ->check(CLI::IsMember({"narrow", "medium", "wide"}));
+    AddQuietFlag(l, loops->quiet);
     cli.OnRun(l, [loops] { return RunLoops(*loops); });
 
     auto sweeping = std::make_shared<SweepingOptions>();
@@ -245,6 +279,7 @@ void AddEvalCompleteCommands(CliRegistry& cli) {
         ->check(CLI::ExistingFile);
     w->add_option("--noise", sweeping->noise, "Noise of the synthetic poses (m)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     w->add_option("--rate", sweeping->rate, "Poses per second")->capture_default_str()->check(CLI::Range(0.001, 1000.0));
+    AddQuietFlag(w, sweeping->quiet);
     cli.OnRun(w, [sweeping] { return RunSweeping(*sweeping); });
 }
 

@@ -11,6 +11,7 @@
 #include "app/sources/arc_source.h"
 #include "app/cli/exit_codes.h"
 #include "app/cli/options.h"
+#include "app/cli/progress_line.h"
 #include "app/cli/server_options.h"
 #include "app/models/llm/openai_model.h"
 #include "app/sources/tokenizer_source.h"
@@ -177,17 +178,26 @@ int RunStatsArc(const StatsArcOptions& o) {
     std::vector<size_t> counts;
     counts.reserve(source.set.tasks.size());
     size_t with_merges = 0;
+    // Thousands of tasks take seconds: a progress line on a terminal, and every 5 s and
+    // at the end when piped.
+    ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
+    const size_t total = source.set.tasks.size();
     try {
         for (const auto& task : source.set.tasks) {
             const PromptWithSpans prompt = BuildArcPromptWithSpans(task, 0, settings);
             const TokenizedText tokens = tokenizer->EncodeWithOffsets(prompt.text);
             counts.push_back(tokens.ids.size());
             with_merges += CheckMerges(prompt.cells, tokens.offsets).Clean() ? 0 : 1;
+            char line[96];
+            std::snprintf(line, sizeof line, "stats arc: task %zu of %zu, %.1f s", counts.size(), total, progress.Seconds());
+            progress.Show(line, counts.size() == total);
         }
     } catch (const InputError& e) {
+        progress.Clear();
         std::fprintf(stderr, "gpm stats arc: %s\n", e.what());
         return kExitBadInput;
     }
+    progress.Clear();
     const TokenCountSummary s =
         SummarizeTokenCounts(counts, static_cast<size_t>(o.context), static_cast<size_t>(o.reserve));
     std::printf("ARC prompts: %zu tasks from %s, %s format, digits, first test input, %s\n", s.prompts,
@@ -241,6 +251,7 @@ void AddTokenizeCommands(CliRegistry& cli) {
     arc_enc->excludes(arc_file);
     arc->add_option("--context", st->context, "Context length in tokens")->capture_default_str()->check(CLI::Range(1, 1 << 24));
     arc->add_option("--reserve", st->reserve, "Tokens left for the answer")->capture_default_str()->check(CLI::Range(0, 1 << 24));
+    AddQuietFlag(arc, st->quiet);
     cli.OnRun(arc, [st] { return RunStatsArc(*st); });
 }
 

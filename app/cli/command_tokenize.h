@@ -43,6 +43,7 @@ struct StatsArcOptions {
     std::string tokenizer;
     int context = 4097;   // text-davinci-003
     int reserve = 1000;   // tokens left for the answer
+    bool quiet = false;   // no progress line
 };
 int RunStatsArc(const StatsArcOptions& options);
 

@@ -14,7 +14,7 @@ void ProgressLine::Show(const std::string& text, bool last) {
     if (!m_on) return;
     const auto now = std::chrono::steady_clock::now();
     const bool due = now - m_last >= std::chrono::milliseconds(m_tty ? 100 : 5000);
-    if (!due && !(last && m_tty)) return;
+    if (!due && !last) return;  // m_on: a terminal, or a pipe that wants the lines
     m_last = now;
     if (!m_tty) {
         std::fprintf(stderr, "%s\n", text.c_str());

@@ -2,7 +2,7 @@
 // The progress line of every sweep command, on stderr. On a terminal it is rewritten
 // in place ("\r") at most every 100 ms, so that a fast model is not slowed by the
 // terminal; elsewhere it is silent, or with Piped::EveryFiveSeconds a plain line every
-// 5 s (for logs of long runs). --quiet silences it everywhere.
+// 5 s and the final count (for logs of long runs). --quiet silences it everywhere.
 #include <chrono>
 #include <string>
 
@@ -14,7 +14,7 @@ public:
     explicit ProgressLine(bool quiet, Piped piped = Piped::Silent);
 
     // `text` replaces the line unless the last one is too recent; `last` (the final
-    // count) is always shown on a terminal.
+    // count) is always shown, on a terminal and, with EveryFiveSeconds, in a pipe.
     void Show(const std::string& text, bool last = false);
     // Removes the line, so that what follows starts on a clean line.
     void Clear();

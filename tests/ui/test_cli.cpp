@@ -110,6 +110,11 @@ TEST_CASE("tokenize and stats arc: tokens, counts, the budget, and bad values") 
     CHECK(r.code == 0);
     CHECK(r.output.find("min 174, median 194, p90 254, max 254") != std::string::npos);
     CHECK(r.output.find("4 of 7") != std::string::npos);
+    // Piped (as here): the final progress line, on stderr; none with --quiet.
+    CHECK(r.output.find("stats arc: task 7 of 7, ") != std::string::npos);
+    r = Run("stats arc --quiet --arc-dir " + kDemo + " --encoding p50k_base");
+    CHECK(r.code == 0);
+    CHECK(r.output.find("stats arc: task") == std::string::npos);
 
     for (const char* bad : {"tokenize --encoding no_such_encoding x", "tokenize --tokenizer /nonexistent/file x",
                             "stats arc --arc-dir /nonexistent --encoding p50k_base",

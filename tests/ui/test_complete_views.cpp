@@ -325,6 +325,24 @@ TEST_CASE("gpm eval loops and sweeping; sweeping says SYNTHETIC") {
     CHECK(sweep.out.find("synthetic") != std::string::npos);
 }
 
+TEST_CASE("gpm eval loops and sweeping: piped, the progress line ends with the final count; --quiet prints none") {
+    // Before: no progress line at all when piped (loops had none anywhere).
+    const CliResult loops = RunCli({"eval", "loops", "--style", "narrow,wide", "--trials", "2"});
+    REQUIRE(loops.code == 0);
+    CAPTURE(loops.err);
+    CHECK(loops.err.find("builtin:sinefit: trial 4 of 4, ") != std::string::npos);
+    CHECK(loops.out.find("trial 4 of 4") == std::string::npos);  // the table stays on stdout, clean
+    const CliResult sweep = RunCli({"eval", "sweeping", "--demos", "3", "--trials", "1", "--seed", "2"});
+    REQUIRE(sweep.code == 0);
+    CAPTURE(sweep.err);
+    CHECK(sweep.err.find("builtin:sinefit: trial 3 of 3, ") != std::string::npos);
+    for (const char* command : {"loops", "sweeping"}) {
+        const CliResult quiet = RunCli({"eval", command, "--trials", "1", "--quiet"});
+        CHECK(quiet.code == 0);
+        CHECK(quiet.err.empty());
+    }
+}
+
 TEST_CASE("gpm eval completion commands refuse bad values with one line and exit 2") {
     for (const std::vector<std::string>& args :
          std::vector<std::vector<std::string>>{{"eval", "sinusoid", "--family", "cos"},
