@@ -145,7 +145,11 @@ int RunEvalClicker(const ClickerCliOptions& o) {
         std::printf("episode  actions  block-to-target  rewards\n");
         std::fflush(stdout);
 
-        const ClickerDriver driver{model.get(), ParseClickerRewarder(spec.rewarder), nullptr};
+        // The first Ctrl+C cancels the step in flight (its request and retries, within
+        // a second) and takes no further step; the tuples of the finished steps are
+        // stored, a resume asks that step again.
+        const ClickerDriver driver{model.get(), ParseClickerRewarder(spec.rewarder), nullptr,
+                                   [] { return InterruptScope::Flag().load(); }};
         std::size_t stored_count = stored.size();
         std::size_t printed = 0;
         std::vector<int> rewards = RewardsPerEpisode(loop);
@@ -154,7 +158,7 @@ int RunEvalClicker(const ClickerCliOptions& o) {
         ProgressLine progress(o.quiet);
         bool cancelled = false;
         {
-            InterruptScope interrupt(kCommand);
+            InterruptScope interrupt(kCommand, [&] { model->Cancel(); });
             while (static_cast<int>(loop.EpisodeEndDistances().size()) < target) {
                 if (InterruptScope::Flag().load()) {
                     cancelled = true;

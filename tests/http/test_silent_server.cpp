@@ -2,7 +2,7 @@
 // item is bounded by --timeout and --retries, its error stored, three in a row stop
 // the sweep as a lost server (exit 4), and one Ctrl+C
 // cancels the requests in flight (the finished results are kept, the run is marked
-// cancelled, exit 130) instead of waiting out every attempt.
+// cancelled, exit 130) instead of waiting out every attempt; `gpm eval clicker` too.
 #include <doctest/doctest.h>
 
 #include <arpa/inet.h>
@@ -14,6 +14,7 @@
 #include <csignal>
 
 #include "app/store/experiment_store.h"
+#include "app/sweep/clicker_store.h"
 #include "tests/store/store_test_support.h"
 
 using namespace gpm;
@@ -99,4 +100,26 @@ TEST_CASE("a server that never answers: one Ctrl+C cancels the requests in fligh
     ExperimentStore store(store_path);
     CHECK(store.FindRun(id)->status == kRunCancelled);
     CHECK(store.Stats(id).done == 0);  // the cancelled items are not stored: a resume runs them
+}
+
+TEST_CASE("a server that never answers: one Ctrl+C stops eval clicker in its step, the finished tuples stored") {
+    TempDir dir;
+    SilentServer server;
+    const std::string store_path = dir / "s.sqlite";
+    // Two exploring episodes of 15 steps need no model; the first model step then waits.
+    Child child({"eval", "clicker", "--model", "openai:m", "--base-url", server.Url(), "--server", "openai", "--timeout",
+                 "600", "--episodes", "3", "--store", store_path, "--quiet"},
+                {}, dir.Path(), "clicker");
+    while (!server.RequestWaiting()) REQUIRE(child.Running());
+    child.Signal(SIGINT);
+    // Before: "stopping after the step in progress", which waited out every attempt of 600 s.
+    CHECK(child.Wait(std::chrono::seconds(30)) == 130);
+    const std::string id = RunIdOf(child.Stdout());
+    CAPTURE(child.Stdout());
+    CHECK(child.Stdout().find("stored: run " + id + " (cancelled, 30 tuples)") != std::string::npos);
+    CHECK(child.Stderr().find("the requests in flight are cancelled") != std::string::npos);
+    ExperimentStore store(store_path);
+    CHECK(store.FindRun(id)->status == kRunCancelled);
+    // The cancelled step is not stored as a fallback action: a resume asks it again.
+    CHECK(StoredClickerTuples(store.Results(id)).size() == 30);
 }
