@@ -74,28 +74,18 @@ void ServerSettings(Workbench& wb) {
     ImGui::SetNextItemWidth(-90);
     if (ImGui::InputInt("retries", &m.retries)) m.retries = std::clamp(m.retries, 0, kMaxRetries);
 
-    const bool busy = check.pending.valid() || check.pending_models.valid();
+    const bool busy = check.pending.valid();
     if (busy) ImGui::BeginDisabled();
-    if (ImGui::Button("Test connection")) {
-        const OpenAiConfig config = PanelServerConfig(m);
-        check.pending = std::async(std::launch::async, [config] {
-            OpenAiModel probe(config);
-            const HealthResult health = probe.Health();
-            return health.ok ? std::string("ok: ") + health.status : std::string("error: ") + health.error;
-        });
-        const OpenAiConfig list_config = PanelServerConfig(m);
-        check.pending_models = std::async(std::launch::async, [list_config] { return OpenAiModel(list_config).ListModels(); });
-    }
+    // Its own short bound (one attempt of 10 s), not the timeout and retries above.
+    if (ImGui::Button("Test connection")) check.pending = std::async(std::launch::async, [m] { return TestConnection(m); });
     widgets::RecordItem("model/test_connection");
     if (busy) ImGui::EndDisabled();
     using namespace std::chrono_literals;
     if (check.pending.valid() && check.pending.wait_for(0s) == std::future_status::ready) {
-        check.answer = check.pending.get();
-        check.ok = check.answer.rfind("ok", 0) == 0;
-    }
-    if (check.pending_models.valid() && check.pending_models.wait_for(0s) == std::future_status::ready) {
-        ModelListResult list = check.pending_models.get();
-        if (list.ok()) check.models = list.models;
+        ConnectionTest test = check.pending.get();
+        check.answer = std::move(test.line);
+        check.ok = test.ok;
+        if (!test.models.empty()) check.models = std::move(test.models);
     }
     if (busy) {
         ImGui::SameLine();

@@ -7,15 +7,15 @@
 #include <vector>
 
 #include "app/models/llm/openai_model.h"
+#include "app/models/panel_server_config.h"
 
 namespace gpm {
 
 // What the last Test connection / model list said.
 struct ServerCheck {
-    std::future<std::string> pending;
+    std::future<ConnectionTest> pending;  // TestConnection: one bounded request, not the runs' retries
     std::string answer;
     bool ok = false;
-    std::future<ModelListResult> pending_models;
     std::vector<std::string> models;
     std::string support_key, support;  // ConstraintSupport() of the server last shown
     std::future<ContextLengthResult> pending_context;

@@ -14,6 +14,7 @@
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/transform/arc_constraint.h"
 #include "tests/http/fake_server.h"
+#include "tests/http/raw_http_server.h"
 #include "tests/http/test_support.h"
 #include "tests/skip.h"
 
@@ -364,4 +365,48 @@ TEST_CASE("context: llama.cpp's per-slot n_ctx from /props, vLLM's max_model_len
     const json models = json::parse(R"({"object":"list","data":[{"id":"MODEL.gguf","object":"model",)"
                                     R"("owned_by":"llamacpp","meta":{"n_ctx_train":4096}}]})");
     CHECK(llm::ParseModelContextLength(models, "test-model") == 4096);
+}
+
+TEST_CASE("Test connection: its own bound of one 10 s attempt, not the runs' timeout x retries, said in its line") {
+    ModelSettings m;
+    m.name = "openai:test-model";
+    m.preset = "openai";
+    m.timeout_s = 600;  // what runs would wait, with every retry
+    m.retries = 5;
+    SUBCASE("a server that accepts and never answers") {
+        RawHttpServer silent([](const RawHttpServer::Request&) {
+            RawHttpServer::Reply reply;
+            reply.delay_ms = 3600 * 1000;
+            return reply;
+        });
+        m.base_url = silent.Url("/v1");
+        const ConnectionTest test = TestConnection(m);
+        CHECK(!test.ok);
+        CAPTURE(test.line);
+        CHECK(test.line.rfind("error: ", 0) == 0);
+        CHECK(test.line.find("(Test connection asks once, 10 s at most, no retry; runs use the timeout and retries above)") !=
+              std::string::npos);
+        CHECK(test.models.empty());
+        // Before: Health and the model list were two requests, each with the panel's bound.
+        CHECK(silent.Requests() == 1);
+    }
+    SUBCASE("a server that answers: ok with its models, from one request") {
+        FakeOpenAiServer server;
+        m.base_url = server.BaseUrl();
+        const ConnectionTest test = TestConnection(m);
+        CHECK(test.ok);
+        CHECK(test.line == "ok: ok (2 models)");
+        CHECK(test.models == std::vector<std::string>{"test-model", "other-model"});
+        CHECK(server.Received().size() == 1);
+    }
+    SUBCASE("llama.cpp: /health, then the list") {
+        FakeOpenAiServer server(ServerShape::LlamaCpp);
+        m.preset = "llamacpp";
+        m.base_url = server.BaseUrl();
+        const ConnectionTest test = TestConnection(m);
+        CHECK(test.ok);
+        CAPTURE(test.line);
+        CHECK(test.line.rfind("ok: ", 0) == 0);
+        CHECK(test.models.size() == 1);
+    }
 }
