@@ -16,6 +16,7 @@
 #include <map>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "app/store/atomic_file.h"
 #include "app/cli/command_batch.h"
@@ -34,6 +35,7 @@
 #include "app/sources/tokenizer_source.h"
 #include "tasks/prompt/alphabet_presets.h"
 #include "tasks/core/error.h"
+#include "tasks/core/json_read.h"
 #include "tasks/core/number_text.h"
 #include "tasks/transform/arc_constraint.h"
 #include "tasks/transform/arc_eval.h"
@@ -71,8 +73,24 @@ std::string Text(const T& value) {
     }
 }
 
+// What differs between the tokens an --alphabet gives now and the run's: the count,
+// else the first token that changed.
+std::string AlphabetDifference(const std::vector<std::string>& now, const std::vector<std::string>& run) {
+    if (now.size() != run.size())
+        return "it now gives " + std::to_string(now.size()) + " tokens, the run's alphabet has " + std::to_string(run.size());
+    for (size_t i = 0; i < now.size(); ++i)
+        if (now[i] != run[i])
+            return "token " + std::to_string(i) + " (colour " + std::to_string(i) + ") is now " + QuoteExcerpt(now[i], 40) +
+                   ", the run's is " + QuoteExcerpt(run[i], 40);
+    return "";
+}
+
 // --resume takes the run's own settings. Options that define a run may be repeated
 // (the same command line plus --resume), but not changed: that would mix two runs.
+// An alphabet file edited since the run started is refused the same way, naming the
+// file and the first change: every prompt of the run depends on it, so there is no
+// task to re-score apart (as a changed task file is); the run goes on with its stored
+// tokens when --alphabet is left out.
 std::string ResumeConflict(const EvalArcOptions& o, const ArcSweep& sweep) {
     const ArcSweepSpec& s = sweep.spec;
     std::string conflict;
@@ -83,9 +101,14 @@ std::string ResumeConflict(const EvalArcOptions& o, const ArcSweep& sweep) {
     check("--model", o.model, s.model.name);
     check("--split", o.split, s.split);
     check("--format", o.format, s.format);
-    if (Given(o, "--alphabet")) {
+    if (conflict.empty() && Given(o, "--alphabet")) {
         const std::vector<std::string> given = ParseAlphabetSpec(o.alphabet).Tokens();
-        if (given != s.alphabet.Tokens()) conflict = "--alphabet " + o.alphabet + " differs from the run's alphabet";
+        if (const std::string difference = AlphabetDifference(given, s.alphabet.Tokens()); !difference.empty()) {
+            std::error_code ec;
+            conflict = std::filesystem::is_regular_file(o.alphabet, ec)
+                           ? "--alphabet " + o.alphabet + ": the file changed since the run started (" + difference + ")"
+                           : "--alphabet " + o.alphabet + " differs from the run's alphabet (" + difference + ")";
+        }
     }
     check("--temperature", o.temperature, s.params.temperature);
     check("--top-p", o.top_p, s.params.top_p);

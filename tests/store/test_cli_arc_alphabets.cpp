@@ -133,3 +133,45 @@ TEST_CASE("eval arc --alphabets random:3: Ctrl+C during the second alphabet exit
                dir.Path());
     CHECK_MESSAGE(resumed.code == 0, resumed.err);
 }
+
+TEST_CASE("eval arc --alphabet FILE --resume: a file changed since the run started is refused, naming it and the change") {
+    TempDir dir;
+    const std::string file = dir / "colours.txt";
+    const auto write = [&](const std::vector<std::string>& tokens) {
+        std::ofstream out(file, std::ios::trunc);
+        for (const std::string& token : tokens) out << token << "\n";
+    };
+    std::vector<std::string> tokens = {"a", "b", "c", "d", "e", "f", "g", "h", "i", "j"};
+    write(tokens);
+    const std::string store = dir / "s.sqlite";
+    const auto eval = [&](std::vector<std::string> more) {
+        std::vector<std::string> args = {"eval", "arc", "--quiet", "--store", store, "--out", dir / "r.jsonl"};
+        args.insert(args.end(), more.begin(), more.end());
+        return RunGpm(args, dir.Path());
+    };
+    const gpm::test::RunResult first = eval({"--alphabet", file});
+    REQUIRE_MESSAGE(first.code == 0, first.err);
+    const std::string id = gpm::test::RunIdOf(first.out);
+    // The same file again: the same run goes on.
+    const gpm::test::RunResult same = eval({"--alphabet", file, "--resume", id});
+    CHECK_MESSAGE(same.code == 0, same.err);
+
+    tokens[3] = "D";
+    write(tokens);
+    const gpm::test::RunResult changed = eval({"--alphabet", file, "--resume", id});
+    CHECK(changed.code == 2);
+    CHECK(changed.out.empty());
+    CHECK(changed.err == "gpm eval arc: --resume " + id + ": --alphabet " + file +
+                             ": the file changed since the run started (token 3 (colour 3) is now \"D\", the run's is "
+                             "\"d\"); leave it out or start a new run\n");
+    tokens.push_back("k");
+    write(tokens);
+    const gpm::test::RunResult longer = eval({"--alphabet", file, "--resume", id});
+    CHECK(longer.code == 2);
+    CHECK(longer.err.find(file + ": the file changed since the run started (it now gives 11 tokens, the run's alphabet "
+                                 "has 10)") != std::string::npos);
+    // Left out, the run goes on with the tokens it stored.
+    const gpm::test::RunResult stored = eval({"--resume", id});
+    CHECK_MESSAGE(stored.code == 0, stored.err);
+    CHECK(gpm::test::RunIdOf(stored.out) == id);
+}
