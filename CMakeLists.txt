@@ -64,6 +64,8 @@ if(GPM_FUZZ)
   target_link_options(gpm_tasks PUBLIC -fsanitize=address,undefined)
   set(GPM_FUZZ_SECONDS 5 CACHE STRING "How long each ctest fuzz_NAME fuzzes")
   file(GLOB GPM_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  # fuzz_scene links the app library: it is added below, once gpm_app is defined.
+  list(FILTER GPM_FUZZ_SOURCES EXCLUDE REGEX ".*/fuzz_scene\\.cpp$")
   foreach(source ${GPM_FUZZ_SOURCES})
     get_filename_component(target ${source} NAME_WE)
     string(REGEX REPLACE "^fuzz_" "" name ${target})
@@ -76,7 +78,6 @@ if(GPM_FUZZ)
   endforeach()
   # The server answer parsers live in app/ but need nothing of it beyond the domain.
   target_sources(fuzz_answer PRIVATE app/models/llm/openai_protocol.cpp)
-  return()
 endif()
 
 if(GPM_UNIT_TESTS_ONLY)
@@ -125,6 +126,20 @@ target_compile_options(gpm_app PRIVATE ${GPM_WARNINGS})
 target_link_libraries(gpm_app PUBLIC gpm_widgets gpm_render gpm_tasks CLI11::CLI11
   PkgConfig::CURL PkgConfig::SQLITE Threads::Threads)
 target_compile_definitions(gpm_app PUBLIC GPM_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
+
+# ---- fuzzing the scene parser (GPM_FUZZ): it reaches every view's scene section ---
+if(GPM_FUZZ)
+  foreach(library gpm_app gpm_widgets gpm_render)
+    target_compile_options(${library} PRIVATE ${GPM_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+  endforeach()
+  add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
+  target_compile_options(fuzz_scene PRIVATE ${GPM_WARNINGS} ${GPM_FUZZ_FLAGS} -fsanitize=fuzzer)
+  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_scene PRIVATE gpm_app)
+  add_test(NAME fuzz_scene COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzzer $<TARGET_FILE:fuzz_scene>
+    ${CMAKE_SOURCE_DIR}/tests/fuzz ${CMAKE_BINARY_DIR}/fuzz-work ${GPM_FUZZ_SECONDS})
+  return()
+endif()
 
 add_executable(gpm app/main.cpp)
 target_compile_options(gpm PRIVATE ${GPM_WARNINGS})
