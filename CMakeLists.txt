@@ -55,6 +55,9 @@ set_tests_properties(unit PROPERTIES SKIP_RETURN_CODE 77)
 # parser (tests/fuzz/fuzz_NAME.cpp) and a ctest "fuzz_NAME" runs it briefly on its
 # checked-in seeds and past crashes (tests/fuzz/corpus/NAME, tests/fuzz/regressions/NAME).
 option(GPM_FUZZ "Build the libFuzzer targets (clang)" OFF)
+# fuzz_scene links the whole app library, built instrumented: about 15 minutes more
+# on 2 cores, so it is built only when asked (GPM_FUZZ_SCENE=1 scripts/fuzz ...).
+option(GPM_FUZZ_SCENE "With GPM_FUZZ: also build fuzz_scene (the app library instrumented)" OFF)
 if(GPM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "GPM_FUZZ needs clang: CC=clang-14 CXX=clang++-14 (Debian packages clang-14 libclang-rt-14-dev)")
@@ -78,6 +81,9 @@ if(GPM_FUZZ)
   endforeach()
   # The server answer parsers live in app/ but need nothing of it beyond the domain.
   target_sources(fuzz_answer PRIVATE app/models/llm/openai_protocol.cpp)
+  if(NOT GPM_FUZZ_SCENE)
+    return()
+  endif()
 endif()
 
 if(GPM_UNIT_TESTS_ONLY)
