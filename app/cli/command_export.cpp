@@ -707,6 +707,62 @@ int ExitCodeOf(const char* command, const std::function<int()>& body) {
     }
 }
 
+// A stored run of `family` read for an export: its record and results, the outputs
+// checked against the store, and $GPM_STORE set to that store, from which the view
+// reads the run in the workers (they are forked without it: it is closed here).
+struct StoredExport {
+    RunRecord record;
+    std::vector<ResultRecord> results;
+    int exit_code = -1;  // >= 0: the store could not be opened, return this
+};
+
+StoredExport ReadStoredRun(const char* command, const std::string& store, const std::string& id,
+                           const std::string& family, const std::string& title, const ExportOutput& output) {
+    StoredExport out;
+    OpenedStore opened = OpenStore(store, StoreUse::ExistingToRead, command);
+    if (!opened.store) {
+        out.exit_code = opened.exit_code;
+        return out;
+    }
+    const std::optional<RunRecord> record = opened.store->FindRun(id, family);
+    if (!record)
+        throw InputError(id == "last" ? "no " + title + " run in " + opened.path : "no run \"" + id + "\" in " + opened.path);
+    if (record->family != family)
+        throw InputError("run " + record->id + " is a " + record->family + " run, not a " + title + " run");
+    out.record = *record;
+    out.results = opened.store->Results(record->id);
+    ReadPaths read;
+    read.store = opened.path;
+    CheckOutputs(output, read);
+    opened.store.reset();
+    ::setenv("GPM_STORE", opened.path.c_str(), 1);
+    return out;
+}
+
+// The plan of an export of a stored run drawn by `view`, each item's scene section
+// being the view's; `base` is the scene every item starts from (its size).
+ExportPlan StoredRunPlan(const char* command, const std::string& view, const RunRecord& record,
+                         const ExportOutput& output, AppState* base) {
+    base->view = view;
+    if (!output.size.empty())
+        if (const auto size = ParseSize(output.size)) {
+            base->window_width = size->width;
+            base->window_height = size->height;
+        }
+    ExportPlan plan;
+    plan.command = command;
+    plan.out_dir = output.out_dir;
+    plan.timings = output.timings;
+    plan.arc = std::make_shared<const ArcSource>(LoadArcSource("", "", "all"));
+    plan.run = record;
+    plan.scene_of = [scene = *base, view](const ExportItem& item) {
+        AppState state = scene;
+        state.views[view] = item.section;
+        return state;
+    };
+    return plan;
+}
+
 }  // namespace
 
 int RunExportArc(const ExportArcOptions& o) {
@@ -762,44 +818,14 @@ int RunExportArc(const ExportArcOptions& o) {
 int RunExportPcfg(const ExportPcfgOptions& o) {
     const char* command = "gpm export pcfg";
     return ExitCodeOf(command, [&] {
-        OpenedStore opened = OpenStore(o.store, StoreUse::ExistingToRead, command);
-        if (!opened.store) return opened.exit_code;
-        const std::optional<RunRecord> record = opened.store->FindRun(o.run, "pcfg");
-        if (!record)
-            throw InputError(o.run == "last" ? "no PCFG run in " + opened.path : "no run \"" + o.run + "\" in " + opened.path);
-        if (record->family != "pcfg")
-            throw InputError("run " + record->id + " is a " + record->family + " run, not a PCFG run");
-        const PcfgRun run = ReopenPcfgRun(*record);
-        const std::vector<ResultRecord> results = opened.store->Results(record->id);
-        ReadPaths read;
-        read.store = opened.path;
-        CheckOutputs(o.output, read);
-        opened.store.reset();  // the workers are forked without it
-        // The PCFG sweep view reads the runs from the store the workbench opens, which
-        // $GPM_STORE names: the one --store chose (set before the workers are forked).
-        ::setenv("GPM_STORE", opened.path.c_str(), 1);
-
+        const StoredExport stored = ReadStoredRun(command, o.store, o.run, "pcfg", "PCFG", o.output);
+        if (stored.exit_code >= 0) return stored.exit_code;
+        const PcfgRun run = ReopenPcfgRun(stored.record);
         AppState base;
-        base.view = "pcfg-sweep";
-        if (!o.output.size.empty())
-            if (const auto size = ParseSize(o.output.size)) {
-                base.window_width = size->width;
-                base.window_height = size->height;
-            }
-        ExportPlan plan;
-        plan.command = command;
-        plan.out_dir = o.output.out_dir;
-        plan.timings = o.output.timings;
-        plan.arc = std::make_shared<const ArcSource>(LoadArcSource("", "", "all"));
-        plan.run = *record;
-        plan.items = PlanPcfgItems(run, results);
-        plan.scene_of = [base](const ExportItem& item) {
-            AppState state = base;
-            state.views["pcfg-sweep"] = item.section;
-            return state;
-        };
-        plan.title = "PCFG run " + record->id + " (" + record->model + ", " + PcfgAlphabetsLabel(run.spec.alphabets) +
-                     "): " + std::to_string(plan.items.size()) + " cells";
+        ExportPlan plan = StoredRunPlan(command, "pcfg-sweep", stored.record, o.output, &base);
+        plan.items = PlanPcfgItems(run, stored.results);
+        plan.title = "PCFG run " + stored.record.id + " (" + stored.record.model + ", " +
+                     PcfgAlphabetsLabel(run.spec.alphabets) + "): " + std::to_string(plan.items.size()) + " cells";
         return RunPlan(plan, o.output, {base.window_width, base.window_height});
     });
 }
@@ -807,45 +833,14 @@ int RunExportPcfg(const ExportPcfgOptions& o) {
 int RunExportSinusoid(const ExportSinusoidOptions& o) {
     const char* command = "gpm export sinusoid";
     return ExitCodeOf(command, [&] {
-        OpenedStore opened = OpenStore(o.store, StoreUse::ExistingToRead, command);
-        if (!opened.store) return opened.exit_code;
-        const std::optional<RunRecord> record = opened.store->FindRun(o.run, kSinusoidRunFamily);
-        if (!record)
-            throw InputError(o.run == "last" ? "no sinusoid run in " + opened.path
-                                             : "no run \"" + o.run + "\" in " + opened.path);
-        if (record->family != kSinusoidRunFamily)
-            throw InputError("run " + record->id + " is a " + record->family + " run, not a sinusoid run");
-        const SinusoidRun run = ReopenSinusoidRun(*record);
-        const std::vector<ResultRecord> results = opened.store->Results(record->id);
-        ReadPaths read;
-        read.store = opened.path;
-        CheckOutputs(o.output, read);
-        opened.store.reset();  // the workers are forked without it
-        // The sinusoid view reads the run from the store the workbench opens, which
-        // $GPM_STORE names: the one --store chose (set before the workers are forked).
-        ::setenv("GPM_STORE", opened.path.c_str(), 1);
-
+        const StoredExport stored = ReadStoredRun(command, o.store, o.run, kSinusoidRunFamily, "sinusoid", o.output);
+        if (stored.exit_code >= 0) return stored.exit_code;
+        const SinusoidRun run = ReopenSinusoidRun(stored.record);
         AppState base;
-        base.view = "sinusoid";
-        if (!o.output.size.empty())
-            if (const auto size = ParseSize(o.output.size)) {
-                base.window_width = size->width;
-                base.window_height = size->height;
-            }
-        ExportPlan plan;
-        plan.command = command;
-        plan.out_dir = o.output.out_dir;
-        plan.timings = o.output.timings;
-        plan.arc = std::make_shared<const ArcSource>(LoadArcSource("", "", "all"));
-        plan.run = *record;
-        plan.items = PlanSinusoidItems(run, results);
-        plan.scene_of = [base](const ExportItem& item) {
-            AppState state = base;
-            state.views["sinusoid"] = item.section;
-            return state;
-        };
-        plan.title = "sinusoid run " + record->id + " (" + record->model + ", " + record->split + "): " +
-                     std::to_string(plan.items.size()) + " trials";
+        ExportPlan plan = StoredRunPlan(command, "sinusoid", stored.record, o.output, &base);
+        plan.items = PlanSinusoidItems(run, stored.results);
+        plan.title = "sinusoid run " + stored.record.id + " (" + stored.record.model + ", " + stored.record.split +
+                     "): " + std::to_string(plan.items.size()) + " trials";
         return RunPlan(plan, o.output, {base.window_width, base.window_height});
     });
 }
