@@ -155,7 +155,7 @@ int RunEvalClicker(const ClickerCliOptions& o) {
         std::vector<int> rewards = RewardsPerEpisode(loop);
         for (; printed < loop.EpisodeEndDistances().size() && static_cast<int>(printed) < target; ++printed)
             PrintEpisode(loop, static_cast<int>(printed), rewards);
-        ProgressLine progress(o.quiet);
+        ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
         bool cancelled = false;
         {
             InterruptScope interrupt(kCommand, [&] { model->Cancel(); });
@@ -173,10 +173,16 @@ int RunEvalClicker(const ClickerCliOptions& o) {
                         PrintEpisode(loop, static_cast<int>(printed), rewards);
                     std::fflush(stdout);
                 }
-                progress.Show("episode " + std::to_string(loop.EpisodeEndDistances().size() + 1) + " of " +
-                              std::to_string(target) + ", step " + std::to_string(loop.StepsTaken()));
+                const std::size_t ended = loop.EpisodeEndDistances().size();
+                if (static_cast<int>(ended) < target)
+                    progress.Show("episode " + std::to_string(ended + 1) + " of " + std::to_string(target) +
+                                  ", step " + std::to_string(loop.StepsTaken()));
             }
         }
+        if (!cancelled)
+            progress.Show(std::to_string(target) + " of " + std::to_string(target) + " episodes, " +
+                              std::to_string(loop.StepsTaken()) + " steps",
+                          true);
         progress.Clear();
         const std::vector<double>& d = loop.EpisodeEndDistances();
         const std::size_t explore = std::min(d.size(), static_cast<std::size_t>(std::max(0, c.explore_episodes)));

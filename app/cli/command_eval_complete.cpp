@@ -6,6 +6,7 @@
 #include "app/cli/command_eval_complete.h"
 #include "app/cli/complete_cli.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -17,6 +18,7 @@
 #include "app/cli/server_options.h"
 #include "app/cli/listed_models.h"
 #include "app/cli/options.h"
+#include "app/cli/interrupt.h"
 #include "app/cli/progress_line.h"
 #include "app/models/model_factory.h"
 #include "tasks/complete/series_tasks.h"
@@ -143,9 +145,12 @@ struct SweepingOptions {
 class TrialProgress {
 public:
     TrialProgress(bool quiet, size_t total) : m_line(quiet, ProgressLine::Piped::EveryFiveSeconds), m_total(total) {}
-    // Runs one task's trials, counting each as it ends.
+    // Runs one task's trials, counting each as it ends; after a Ctrl+C none starts and
+    // the one cut short is not counted (the caller prints no row for a cut task).
     std::vector<TrialResult> Run(const SeriesTask& task, Model& model, const CompletionSettings& s) {
-        return RunTrials(task, model, s, {}, [&](int) {
+        const auto interrupted = [] { return InterruptScope::Flag().load(); };
+        return RunTrials(task, model, s, interrupted, [&](int) {
+            if (interrupted()) return;
             ++m_done;
             m_line.Show(model.Name() + ": trial " + std::to_string(m_done) + " of " + std::to_string(m_total) + ", " +
                             Seconds() + " s",
@@ -154,6 +159,8 @@ public:
     }
     // Before a table row: the row starts on a clean line.
     void Clear() { m_line.Clear(); }
+    size_t Done() const { return m_done; }
+    size_t Total() const { return m_total; }
 
 private:
     std::string Seconds() const {
@@ -175,6 +182,14 @@ std::vector<TrialResult> RunAll(const std::vector<SeriesTask>& tasks, Model& mod
     return all;
 }
 
+// After a Ctrl+C: these tables are not stored, so what ran is said and nothing resumes.
+int Cancelled(const char* command, const TrialProgress& progress) {
+    std::printf("cancelled after %zu of %zu trials: the rows above are complete; %s results are not stored, "
+                "so run the command again for the whole table\n",
+                progress.Done(), progress.Total(), command);
+    return kExitCancelled;
+}
+
 int RunLoops(const LoopsOptions& o) {
     try {
         const CompletionSettings settings = Settings(o.common, 2);
@@ -191,10 +206,16 @@ int RunLoops(const LoopsOptions& o) {
         std::fflush(stdout);
         std::vector<TrialSummary> summaries;
         TrialProgress progress(o.quiet, models.size() * tasks.size() * static_cast<size_t>(settings.trials));
+        std::atomic<Model*> running{nullptr};  // read by the interrupt's watcher thread
+        InterruptScope interrupt("gpm eval loops", [&] {
+            if (Model* m = running) m->Cancel();
+        });
         for (auto& model : models)
             for (size_t i = 0; i < tasks.size(); ++i) {
+                running = model.get();
                 const TrialSummary s = Summarise(progress.Run(tasks[i], *model, settings));
                 progress.Clear();
+                if (InterruptScope::Flag().load()) return Cancelled("loops", progress);
                 PrintRow(model->Name(), o.styles[i], s);
                 std::fflush(stdout);
                 summaries.push_back(s);
@@ -240,8 +261,14 @@ int RunSweeping(const SweepingOptions& o) {
         std::fflush(stdout);
         std::vector<TrialSummary> summaries;
         TrialProgress progress(o.quiet, models.size() * tasks.size() * static_cast<size_t>(settings.trials));
+        std::atomic<Model*> running{nullptr};  // read by the interrupt's watcher thread
+        InterruptScope interrupt("gpm eval sweeping", [&] {
+            if (Model* m = running) m->Cancel();
+        });
         for (auto& model : models) {
+            running = model.get();
             const TrialSummary s = Summarise(RunAll(tasks, *model, settings, progress));
+            if (InterruptScope::Flag().load()) return Cancelled("sweeping", progress);
             PrintRow(model->Name(), synthetic ? "synthetic" : "csv", s);
             std::fflush(stdout);
             summaries.push_back(s);

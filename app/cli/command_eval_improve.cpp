@@ -94,7 +94,7 @@ int RunOne(ImproveRun& run, std::vector<ResultRecord> stored, const ImproveCliOp
     ImproveControl control;
     control.concurrency = o.concurrency;
     control.cancel = &InterruptScope::Flag();
-    ProgressLine progress(o.quiet);
+    ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
     control.on_episode = [&](const ImproveEpisodeEvent& e) {
         progress.Show(std::string(ImproveTaskName(run.spec.environment)) + " run " + run.run.id + ": episode " +
                           std::to_string(e.progress->done) + " of " + std::to_string(e.progress->total) + ", return " +

@@ -313,7 +313,7 @@ bool RunOne(ModelRun& m, const PcfgCliOptions& o, ExperimentStore& store, const 
     SweepControl control;
     control.concurrency = o.concurrency > 0 ? o.concurrency : DefaultConcurrency(spec);
     control.cancel = &InterruptScope::Flag();
-    ProgressLine progress(o.quiet);
+    ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
     int done = static_cast<int>(m.stored.size());
     const std::string label = spec.name + (plan.spread ? " (" + std::to_string(plan.alphabets.size()) + " alphabets)" : "");
     control.on_result = [&](const ResultRecord&) {

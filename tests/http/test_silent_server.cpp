@@ -123,3 +123,25 @@ TEST_CASE("a server that never answers: one Ctrl+C stops eval clicker in its ste
     // The cancelled step is not stored as a fallback action: a resume asks it again.
     CHECK(StoredClickerTuples(store.Results(id)).size() == 30);
 }
+
+TEST_CASE("a server that never answers: one Ctrl+C stops eval loops and sweeping, the finished rows printed") {
+    // Before: no Ctrl+C handling of their own; the first one killed the process with
+    // no word of what had run.
+    for (const char* command : {"loops", "sweeping"}) {
+        CAPTURE(command);
+        TempDir dir;
+        SilentServer server;
+        Child child({"eval", command, "--model", "builtin:sinefit,openai:m", "--trials", "1", "--base-url",
+                     server.Url(), "--server", "openai", "--timeout", "600", "--quiet"},
+                    {}, dir.Path(), command);
+        while (!server.RequestWaiting()) REQUIRE(child.Running());
+        child.Signal(SIGINT);
+        CHECK(child.Wait(std::chrono::seconds(30)) == 130);
+        CAPTURE(child.Stdout());
+        CHECK(child.Stderr().find("the requests in flight are cancelled") != std::string::npos);
+        CHECK(child.Stdout().find("builtin:sinefit") != std::string::npos);  // its rows were complete
+        CHECK(child.Stdout().find("openai:m ") == std::string::npos);         // the cut one is not a row
+        CHECK(child.Stdout().find("cancelled after ") != std::string::npos);
+        CHECK(child.Stdout().find("results are not stored") != std::string::npos);
+    }
+}
