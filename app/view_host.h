@@ -61,6 +61,9 @@ public:
     // a part of it: View::Select). A selection the view refuses shows its error and
     // changes nothing.
     virtual void OpenView(const std::string& name, const nlohmann::json& selection) = 0;
+    // File > Import batch results, opened on stored run `run_id` (a run exported as
+    // batch files), for views whose run lists show such runs.
+    virtual void OpenBatchImport(const std::string& run_id) = 0;
 };
 
 }  // namespace gpm

@@ -48,6 +48,7 @@ public:
     // The view shown (the first one if the state names none that exists).
     View* ActiveView() const;
     BatchImportDialog& BatchImport() { return m_batch_import; }  // File > Import batch results
+    widgets::FileBrowserState& SceneBrowser() { return m_scene_browser; }  // File > Open scene, for tests
     // The view named `name`, or nullptr.
     View* FindView(const std::string& name) const;
 
@@ -89,6 +90,7 @@ public:
     // nullptr with the error shown when it cannot be opened.
     ExperimentStore* Store() override;
     void OpenView(const std::string& name, const nlohmann::json& selection) override;
+    void OpenBatchImport(const std::string& run_id) override { m_batch_import.Open(run_id); }
     void SetDataSource(const std::string& dir, const std::string& split, const std::string& label) override;
     // File > Open task folder: the view that shows tasks opens `dir`; "" = done.
     std::string OpenTaskFolder(const std::string& dir, const std::string& split);

@@ -170,17 +170,54 @@ BatchOutputFile ParseBatchOutput(std::string_view text, const std::string& file)
     return out;
 }
 
-BatchOutputFile ReadBatchOutputFile(const std::string& path) {
+namespace {
+
+std::string ReadBatchFile(const std::string& path, const char* what) {
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(path + ": cannot read: " + ec.message());
-    if (size > (std::uintmax_t{1} << 30)) throw InputError(path + ": larger than the 1 GB limit for a batch output file");
+    if (size > (std::uintmax_t{1} << 30)) throw InputError(path + ": larger than the 1 GB limit for " + what);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open");
     std::string text(static_cast<std::size_t>(size), '\0');
     in.read(text.data(), static_cast<std::streamsize>(text.size()));
     if (static_cast<std::uintmax_t>(in.gcount()) != size) throw InputError(path + ": cannot read it whole");
-    return ParseBatchOutput(text, path);
+    return text;
+}
+
+}  // namespace
+
+BatchOutputFile ReadBatchOutputFile(const std::string& path) {
+    return ParseBatchOutput(ReadBatchFile(path, "a batch output file"), path);
+}
+
+std::vector<BatchRequest> ParseBatchRequests(std::string_view text, const std::string& file) {
+    std::vector<BatchRequest> requests;
+    JsonLimits limits = LineLimits();
+    limits.what = "a batch request line";
+    std::size_t at = 0;
+    int number = 0;
+    while (at < text.size()) {
+        std::size_t end = text.find('\n', at);
+        if (end == std::string_view::npos) end = text.size();
+        const std::string_view raw = text.substr(at, end - at);
+        at = end + 1;
+        ++number;
+        if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+        const std::string where = file + ": line " + std::to_string(number);
+        const json value = ReadJson(raw, where, limits);
+        if (!value.is_object()) Refuse(where, "line", "expected a JSON object, got " + JsonExcerpt(value));
+        const auto id = value.find("custom_id");
+        if (id == value.end() || !id->is_string()) Refuse(where, "custom_id", "expected a string");
+        const auto body = value.find("body");
+        if (body == value.end() || !body->is_object()) Refuse(where, "body", "expected an object");
+        requests.push_back({id->get<std::string>(), body->dump()});
+    }
+    return requests;
+}
+
+std::vector<BatchRequest> ReadBatchRequestFile(const std::string& path) {
+    return ParseBatchRequests(ReadBatchFile(path, "a batch request file"), path);
 }
 
 }  // namespace gpm

@@ -30,6 +30,17 @@ std::string BatchRunOf(std::string_view custom_id);
 // One request line, without the newline; `body` is JSON text (the live client's body).
 std::string BatchRequestLine(const std::string& custom_id, const std::string& url, const std::string& body);
 
+// A request line read back (the check at import that an answer was asked with the
+// prompt the program writes now): its custom id and body as compact JSON, so that
+// formatting cannot differ from a body made again.
+struct BatchRequest {
+    std::string custom_id;
+    std::string body;
+};
+// Throws InputError naming the file and line when a line is not a request line.
+std::vector<BatchRequest> ParseBatchRequests(std::string_view text, const std::string& file);
+std::vector<BatchRequest> ReadBatchRequestFile(const std::string& path);
+
 // Lines in files under the limits: "requests.jsonl" stays that name when one file
 // is enough, else "requests-1.jsonl", "requests-2.jsonl", ...
 struct BatchFileSplit {

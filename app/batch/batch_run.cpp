@@ -3,8 +3,11 @@
 #include "app/batch/batch_run.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
+
+#include <nlohmann/json.hpp>
 
 #include "app/models/llm/openai_model.h"
 #include "app/models/model_chain.h"
@@ -12,6 +15,7 @@
 #include "app/sources/tokenizer_source.h"
 #include "app/sweep/arc_sweep.h"
 #include "app/sweep/pcfg_sweep.h"
+#include "app/store/stable_hash.h"
 #include "app/sweep/sinusoid_run.h"
 #include "tasks/core/error.h"
 
@@ -134,12 +138,33 @@ bool NeverRan(const std::string& error) {
            error.starts_with("expired") || error.starts_with("cancelled");
 }
 
+// What the run's request files asked, by custom id: hashes of the bodies (compact
+// JSON), several where a later export of the same item replaced an earlier one.
+struct ExportedRequests {
+    std::unordered_map<std::string, std::vector<std::uint64_t>> by_id;
+    std::vector<std::string> unreadable;  // "FILE: why"
+};
+
+std::uint64_t BodyHash(const std::string& compact_json) { return StableHash64(compact_json); }
+
+ExportedRequests ReadExportedRequests(ExperimentStore& store, const std::string& run_id) {
+    ExportedRequests out;
+    for (const BatchRecord& b : store.Batches(run_id)) {
+        try {
+            for (const BatchRequest& r : ReadBatchRequestFile(b.file)) out.by_id[r.custom_id].push_back(BodyHash(r.body));
+        } catch (const InputError& e) {
+            out.unreadable.push_back(e.what());
+        }
+    }
+    return out;
+}
+
 // Answers the current item's requests from its result lines.
 class BatchAnswerer : public Model {
 public:
     BatchAnswerer(const OpenAiModel& client, std::string run_id,
-                  const std::unordered_map<std::string, const BatchOutputLine*>& lines)
-        : m_client(client), m_run(std::move(run_id)), m_lines(lines) {}
+                  const std::unordered_map<std::string, const BatchOutputLine*>& lines, const ExportedRequests& exported)
+        : m_client(client), m_run(std::move(run_id)), m_lines(lines), m_exported(exported) {}
     std::string Name() const override { return m_client.Name(); }
     bool IsBaseline() const override { return false; }
     void SetItem(const std::string& key) {
@@ -158,6 +183,10 @@ public:
             if (found == m_lines.end() || NeverRan(found->second->error)) {
                 missing = found == m_lines.end() ? "no line for " + id : found->second->error;
                 return std::vector<Completion>(samples, Failure("not in the batch results", ErrorKind::Connection));
+            }
+            if (!AskedAsNow(id, planned[k])) {
+                missing = std::string(kStale) + id;
+                return std::vector<Completion>(samples, Failure("asked with another prompt", ErrorKind::Connection));
             }
             const BatchOutputLine& line = *found->second;
             std::string error;
@@ -199,11 +228,21 @@ public:
     }
     bool called = false;
     std::string missing;  // why the item has no answer here ("" when it has)
+    static constexpr const char* kStale = "stale: ";
 
 private:
+    // The request file says what was asked under `id`; a file gone cannot say (no check).
+    bool AskedAsNow(const std::string& id, const CompletionRequest& request) const {
+        const auto found = m_exported.by_id.find(id);
+        if (found == m_exported.by_id.end()) return true;
+        const std::uint64_t now = BodyHash(nlohmann::json::parse(m_client.RequestBody(request)).dump());
+        return std::find(found->second.begin(), found->second.end(), now) != found->second.end();
+    }
+
     const OpenAiModel& m_client;
     std::string m_run, m_item;
     const std::unordered_map<std::string, const BatchOutputLine*>& m_lines;
+    const ExportedRequests& m_exported;
 };
 
 // The live chain's layers above the server: the cache, then the truncation check
@@ -302,7 +341,9 @@ BatchImportReport ImportBatch(const BatchPlan& plan, ExperimentStore& store, con
         }
 
     const std::unique_ptr<OpenAiModel> client = MakeClient(plan.model);
-    BatchAnswerer answerer(*client, plan.run.id, lines);
+    const ExportedRequests exported = ReadExportedRequests(store, plan.run.id);
+    report.unchecked = exported.unreadable;
+    BatchAnswerer answerer(*client, plan.run.id, lines, exported);
     Chain chain(answerer, store, plan, policy);
     const std::vector<ResultRecord> results = store.Results(plan.run.id);
     const auto stored = ByKey(results);
@@ -325,7 +366,8 @@ BatchImportReport ImportBatch(const BatchPlan& plan, ExperimentStore& store, con
         ResultRecord record = plan.run_item(i, chain.Top());
         if (!answerer.missing.empty()) {
             ++report.pending;
-            if (!answerer.missing.starts_with("no line")) ++report.errors[answerer.missing.substr(0, answerer.missing.find(':'))];
+            if (answerer.missing.starts_with(BatchAnswerer::kStale)) ++report.stale;
+            else if (!answerer.missing.starts_with("no line")) ++report.errors[answerer.missing.substr(0, answerer.missing.find(':'))];
             continue;
         }
         if (found != stored.end() && !record.error.empty() && record.error == found->second->error) {
@@ -371,6 +413,7 @@ std::string DescribeImport(const BatchImportReport& r, const std::string& run_id
                        std::to_string(r.present) + ", pending " + std::to_string(r.pending);
     if (r.unknown > 0) text += ", unknown ids " + std::to_string(r.unknown);
     if (r.duplicates > 0) text += ", duplicate ids " + std::to_string(r.duplicates);
+    if (r.stale > 0) text += ", asked with other prompts " + std::to_string(r.stale) + " (export them again)";
     return text + "; run " + run_id + ": " + r.status;
 }
 

@@ -67,6 +67,10 @@ struct BatchImportReport {
     int pending = 0;     // items with no (or not every) result line: still to be asked
     int duplicates = 0;  // lines whose custom id came before
     int unknown = 0;     // lines of this run naming no item (or a request the item does not make)
+    // Items whose lines answer another request than the item makes now (the program
+    // writes its prompts differently since the export): not imported, still pending.
+    int stale = 0;
+    std::vector<std::string> unchecked;  // request files that could not be read back: "FILE: why"
     std::map<std::string, int> errors;      // imported model errors by kind
     std::map<std::string, int> other_runs;  // lines of other runs, by run id
     std::vector<std::string> first_errors;  // the first model error of each kind
@@ -84,7 +88,9 @@ std::string DescribeImport(const BatchImportReport& report, const std::string& r
 
 // Imports the result lines of `files` (already parsed) into the plan's run.
 // Idempotent: an item stored with an answer is never replaced. Stops between items
-// when *cancel is set.
+// when *cancel is set. Each answer is checked against the request file it was exported
+// in (the store names the run's files): an item that would now be asked differently
+// is left pending, so that a result never names a prompt it did not answer.
 BatchImportReport ImportBatch(const BatchPlan& plan, ExperimentStore& store, const std::vector<BatchOutputFile>& files,
                               CachePolicy policy, const std::atomic<bool>* cancel = nullptr);
 

@@ -77,7 +77,8 @@ int RunBatchExport(ExperimentStore& store, const std::string& run_id, const Batc
             BatchRecord batch;
             batch.run_id = run_id;
             batch.part = static_cast<int>(earlier.size() + f);
-            batch.file = split.paths[f];
+            // Absolute: submit and import read it back from wherever they run.
+            batch.file = std::filesystem::absolute(split.paths[f]).lexically_normal().string();
             batch.lines = static_cast<int>(end - first);
             store.PutBatch(batch);
             std::printf("lines: %d in %s\n", batch.lines, split.paths[f].c_str());
@@ -136,6 +137,11 @@ int PrintImport(const BatchImportReport& r, const std::string& run_id, const std
     for (const std::string& e : r.first_errors) std::fprintf(stderr, "%s: first error: %s\n", command, e.c_str());
     if (r.duplicates > 0) std::printf("duplicate custom ids %d (an answer is kept over an error, else the first)\n", r.duplicates);
     if (r.unknown > 0) std::printf("unknown custom ids %d (no such item in run %s)\n", r.unknown, run_id.c_str());
+    if (r.stale > 0)
+        std::printf("asked with other prompts %d (this program writes those items' requests differently since the "
+                    "export: left pending, export them again)\n", r.stale);
+    for (const std::string& u : r.unchecked)
+        std::fprintf(stderr, "%s: warning: cannot check the answers against their requests: %s\n", command, u.c_str());
     for (const auto& [other, count] : r.other_runs)
         std::printf("lines of another run %s: %d (not imported)\n", other.c_str(), count);
     std::printf("run %s: %s\n", run_id.c_str(), r.status.c_str());

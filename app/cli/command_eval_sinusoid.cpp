@@ -186,7 +186,8 @@ std::vector<double> FitMedians(const SinusoidRun& run, ProgressLine& progress, s
     for (const SinusoidSetting& s : run.settings) {
         medians.push_back(Summarise(RunTrials(s.task, *fit, run.spec.settings)).dtw.median);
         ++*done;
-        progress.Show(std::to_string(*done) + " of " + std::to_string(total) + " settings", *done == total);
+        progress.Show("builtin:sinefit baseline: " + std::to_string(*done) + " of " + std::to_string(total) + " settings",
+                      *done == total);
     }
     return medians;
 }
@@ -201,6 +202,16 @@ void PrintRows(const SinusoidRun& run, const std::vector<ResultRecord>& results,
         PrintRow(run.spec.model.name, setting, Summarise(SinusoidSettingTrials(run, i, results)), fit_median[i]);
     }
     std::fflush(stdout);
+}
+
+// Trials stored with another prompt than the run makes now (an older program wrote
+// them) are dropped, so that a resume asks them again, live or in a batch.
+void DropStaleTrials(ExperimentStore& store, const SinusoidRun& run, const char* command) {
+    const std::vector<std::string> stale = SinusoidStaleKeys(run, store.Results(run.run.id));
+    if (stale.empty()) return;
+    store.DeleteResults(run.run.id, stale);
+    std::fprintf(stderr, "%s: warning: run %s: %zu stored trials were asked with other prompts than this program "
+                 "writes (first %s): asked again\n", command, run.run.id.c_str(), stale.size(), stale.front().c_str());
 }
 
 // ---- running one model --------------------------------------------------------------
@@ -323,15 +334,8 @@ int RunSinusoid(const SinusoidOptions& o) {
         std::vector<ModelSpec> models;
         if (!o.resume.empty()) {
             ModelRun m{ResumedRun(o, store), {}, nullptr};
+            DropStaleTrials(store, m.run, kCommand);
             m.stored = store.Results(m.run.run.id);
-            // Trials asked with another prompt than the run makes now are asked again.
-            if (const std::vector<std::string> stale = SinusoidStaleKeys(m.run, m.stored); !stale.empty()) {
-                store.DeleteResults(m.run.run.id, stale);
-                m.stored = store.Results(m.run.run.id);
-                std::fprintf(stderr, "%s: warning: run %s: %zu stored trials were asked with other prompts than this "
-                             "program writes (first %s): asked again\n", kCommand, m.run.run.id.c_str(), stale.size(),
-                             stale.front().c_str());
-            }
             spec = m.run.spec;
             ModelSpec model = spec.model;
             if (!IsBuiltinModel(model))
@@ -375,7 +379,7 @@ int RunSinusoid(const SinusoidOptions& o) {
         }
         PrintTitle(spec);
         // The baseline's settings, then each model's trials: a progress line on a terminal.
-        ProgressLine progress(o.quiet);
+        ProgressLine progress(o.quiet, ProgressLine::Piped::EveryFiveSeconds);
         size_t done = 0;
         const SinusoidRun planned = runs.front().run.run.id.empty() ? PlanSinusoidRun(spec, "--") : runs.front().run;
         const std::vector<double> fit_median = FitMedians(planned, progress, &done, planned.settings.size());
@@ -429,7 +433,9 @@ int RunBatchExportSinusoid(const SinusoidOptions& o, const std::string& out) {
     std::string run_id;
     try {
         if (!o.resume.empty()) {
-            run_id = ResumedRun(o, store).run.id;
+            const SinusoidRun run = ResumedRun(o, store);
+            DropStaleTrials(store, run, command);
+            run_id = run.run.id;
         } else {
             const SinusoidRunSpec spec = SpecOf(o);
             PlanSinusoidRun(spec, "--");

@@ -53,6 +53,7 @@ void BatchImportDialog::Draw(Workbench& wb) {
     Job<BatchImportReport>::Update update = m_job.Poll();
     for (const BatchImportReport& r : update.results) {
         m_report = (m_report.empty() ? "" : m_report + "\n") + DescribeImport(r, m_job_run);
+        for (const std::string& u : r.unchecked) m_report += "\nwarning: cannot check the answers against their requests: " + u;
         wb.SetStatus(DescribeImport(r, m_job_run));
         if (View* view = wb.ActiveView())
             if (const std::string why = view->ShowStoredRun(wb, m_job_run); !why.empty()) m_report += "\n" + why;

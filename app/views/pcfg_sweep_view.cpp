@@ -86,6 +86,9 @@ std::string RunState(const PcfgSweepView::Shown& s) {
     std::string state;
     if (s.status == kRunFinished) state = "finished";
     else if (s.status == kRunRunning) state = "running " + std::to_string(total ? 100LL * DoneCount(s) / total : 0) + "%";
+    else if (s.status == kRunExported || s.status == kRunSubmitted)
+        state = std::string(s.status == kRunExported ? "exported as batch files" : "submitted to a batch API") + ", " +
+                WithCommas(DoneCount(s)) + " of " + WithCommas(total) + " imported";
     else state = "cancelled at " + WithCommas(DoneCount(s)) + " of " + WithCommas(total);
     return s.stored ? state : state + ", from the scene (not stored)";
 }
@@ -290,7 +293,9 @@ void PcfgSweepView::ReloadStoredRuns(ViewHost& host) {
                 s.results = store->Results(listing.run.id);
                 s.summaries = SummarizePcfgRun(*s.run, s.results);
                 // A run still marked running belongs to a process that ended: resumable.
-                s.status = listing.run.status == kRunFinished ? kRunFinished : kRunCancelled;
+                const std::string& status = listing.run.status;
+                s.status = status == kRunFinished || status == kRunExported || status == kRunSubmitted ? status
+                                                                                                       : kRunCancelled;
                 runs.push_back(std::move(s));
             } catch (const InputError& e) {
                 if (damaged++ == 0) first_problem = e.what();
@@ -312,6 +317,16 @@ void PcfgSweepView::ReloadStoredRuns(ViewHost& host) {
     m_cell_run = -1;
     Select(primary, find(m_compared_id));
     if (m_cell_k >= 0) m_cell_run = m_primary;  // a session's cell, shown again
+}
+
+std::string PcfgSweepView::ShowStoredRun(ViewHost& host, const std::string& id) {
+    ReloadStoredRuns(host);
+    for (size_t i = 0; i < m_runs.size(); ++i)
+        if (m_runs[i].stored && m_runs[i].run->run.id == id) {
+            Select(static_cast<int>(i), -1);
+            return "";
+        }
+    return "run " + id + " is not a PCFG run this view can show";
 }
 
 void PcfgSweepView::Select(int primary, int compare) {
@@ -398,8 +413,12 @@ void PcfgSweepView::DrawNavigator(ViewHost& host) {
             if (ImGui::MenuItem("Show", nullptr, index == m_primary)) Select(index, m_compare == index ? -1 : m_compare);
             if (ImGui::MenuItem("Compare with the shown run", "Ctrl+click", index == m_compare, index != m_primary))
                 Select(m_primary, index == m_compare ? -1 : index);
-            if (ImGui::MenuItem("Resume", nullptr, false, s.stored && s.status == kRunCancelled && !m_job.Running()))
+            const bool batch = s.status == kRunExported || s.status == kRunSubmitted;
+            if (ImGui::MenuItem(batch ? "Resume live (ask the pending tasks now)" : "Resume", nullptr, false,
+                                s.stored && (s.status == kRunCancelled || batch) && !m_job.Running()))
                 resume = index;
+            if (batch && ImGui::MenuItem("Import batch results...")) host.OpenBatchImport(s.run->run.id);
+            widgets::RecordItem("pcfg-sweep/import");
             if (ImGui::MenuItem("Use its settings")) use_settings = index;
             widgets::RecordItem("pcfg-sweep/use_settings");
             ImGui::Separator();
@@ -409,7 +428,10 @@ void PcfgSweepView::DrawNavigator(ViewHost& host) {
             ImGui::EndPopup();
         }
         ImGui::SameLine();
-        ImGui::TextDisabled("%s", s.status == kRunFinished ? "" : s.status == kRunRunning ? "(running)" : "(cancelled)");
+        ImGui::TextDisabled("%s", s.status == kRunFinished  ? ""
+                                  : s.status == kRunRunning ? "(running)"
+                                  : s.status == kRunCancelled ? "(cancelled)"
+                                                              : "(batch)");
     }
     if (use_settings >= 0) UseSettingsOf(host, m_runs[static_cast<size_t>(use_settings)]);
     if (resume >= 0) ResumeRun(host, resume);

@@ -60,6 +60,8 @@ public:
                    ? m_runs[static_cast<size_t>(m_primary)].run->run.id
                    : "";
     }
+    // After File > Import batch results: the runs read again, `id` shown.
+    std::string ShowStoredRun(ViewHost& host, const std::string& id) override;
     void Predict(ViewHost& host) override { StartRun(host); }
     void CancelRunning() override { Cancel(); }
 
@@ -69,7 +71,9 @@ public:
         std::shared_ptr<PcfgRun> run;
         std::vector<ResultRecord> results;
         std::vector<PcfgSummary> summaries;  // per alphabet
-        std::string status;                  // kRunRunning / kRunFinished / kRunCancelled
+        // kRunRunning / kRunFinished / kRunCancelled, or kRunExported / kRunSubmitted
+        // (planned as batch files: importable, and resumable live like a cancelled run)
+        std::string status;
         bool stored = true;
     };
 

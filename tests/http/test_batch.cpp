@@ -709,6 +709,50 @@ TEST_CASE("batch: a PCFG run exported, run by a fake run-batch (llama.cpp: a lin
     CHECK(solved > 0);  // some answers right, so scoring is compared too
 }
 
+TEST_CASE("batch import: an answer to another request than the item makes now stays pending; a file gone is said") {
+    // As after an upgrade that writes prompts differently: the request file says what
+    // was asked. Before: the answer was stored under the prompt the program makes now.
+    TempDir dir;
+    const std::vector<std::string> exp{"batch", "export", "pcfg", "--k", "2", "--w", "1", "--runs", "3", "--model",
+                                       "openai:m", "--base-url", "http://127.0.0.1:9/v1", "--server", "vllm",
+                                       "--store", dir / "s.sqlite", "--out", "p.jsonl", "--quiet"};
+    // Exported with a path relative to the folder it ran in (the child's is ours).
+    const std::filesystem::path here = std::filesystem::current_path();
+    std::filesystem::current_path(dir.Path());
+    const auto r_exp = RunGpm(exp, dir.Path(), kEnv);
+    std::filesystem::current_path(here);
+    REQUIRE_MESSAGE(r_exp.code == 0, r_exp.err);
+    const std::string id = RunIdOf(r_exp.out);
+    REQUIRE(gpm::testing::RunFakeBatch(dir / "p.jsonl", dir / "r.jsonl", IdentityAnswers) == 3);
+    // The first request's prompt as an older program wrote it.
+    std::vector<std::string> lines = Lines(ReadText(dir / "p.jsonl"));
+    json first = json::parse(lines[0]);
+    first["body"]["prompt"] = first["body"]["prompt"].get<std::string>() + " ";
+    lines[0] = first.dump();
+    std::string text;
+    for (const std::string& l : lines) text += l + "\n";
+    WriteText(dir / "p.jsonl", text);
+    // Imported from another folder: the store names the request file by its whole path.
+    const auto r_imp = RunGpm({"batch", "import", "--run", id, "--store", dir / "s.sqlite", dir / "r.jsonl"},
+                              dir.Path(), kEnv);
+    CAPTURE(r_imp.out);
+    CAPTURE(r_imp.err);
+    REQUIRE(r_imp.code == 0);
+    CHECK(r_imp.out.find("imported 2 items (2 answers, 0 model errors)   already present 0   pending 1") != std::string::npos);
+    CHECK(r_imp.out.find("asked with other prompts 1 (") != std::string::npos);
+    ExperimentStore store(dir / "s.sqlite");
+    CHECK(store.Results(id).size() == 2);
+
+    // The request file gone: the answers cannot be checked, and the import says so.
+    std::filesystem::remove(dir / "p.jsonl");
+    const auto r_gone = RunGpm({"batch", "import", "--run", id, "--store", dir / "s.sqlite", dir / "r.jsonl"},
+                               dir.Path(), kEnv);
+    CAPTURE(r_gone.err);
+    CHECK(r_gone.code == 0);
+    CHECK(r_gone.err.find("warning: cannot check the answers against their requests: ") != std::string::npos);
+    CHECK(r_gone.err.find("p.jsonl") != std::string::npos);
+}
+
 TEST_CASE("batch export --resume: a file never submitted is replaced, and submit leaves it out") {
     TempDir dir;
     gpm::testing::FakeOpenAiServer server;
@@ -845,4 +889,21 @@ TEST_CASE("batch: a sinusoid run exported, run by a fake run-batch, imported equ
     };
     CHECK(rows(r_table.out).size() == 4);
     CHECK(rows(r_table.out) == rows(r_live.out));
+
+    // A trial stored with another prompt (as an older program wrote it): batch export
+    // --resume drops it and writes its line again, as the live resume asks it again.
+    {
+        ExperimentStore b(dir / "batch.sqlite");
+        ResultRecord r = b.Results(id).front();
+        REQUIRE(b.DeleteResults(id, {r.item_key}) == 1);
+        r.prompt_hash = "0000";
+        REQUIRE(b.InsertResult(r));
+    }
+    const auto r_again = RunGpm({"batch", "export", "sinusoid", "--resume", id, "--no-cache", "--quiet", "--store",
+                                 dir / "batch.sqlite", "--out", dir / "again.jsonl"},
+                                dir.Path(), kEnv);
+    CAPTURE(r_again.err);
+    REQUIRE(r_again.code == 0);
+    CHECK(r_again.err.find("1 stored trials were asked with other prompts than this program writes") != std::string::npos);
+    CHECK(Lines(ReadText(dir / "again.jsonl")).size() == 1);
 }

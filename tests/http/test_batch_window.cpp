@@ -1,10 +1,12 @@
 // File > Import batch results in the window: a run exported with `gpm batch export`,
 // answered by a fake run-batch, imported from the dialog on a job, and shown by the
-// ARC view with its marks; a file of another run is refused and nothing is stored.
+// ARC view with its marks; a file of another run is refused and nothing is stored;
+// the PCFG sweep view lists a batch run as such and imports its results from its menu.
 #include <doctest/doctest.h>
 
 #include "app/batch/batch_run.h"
 #include "app/store/experiment_store.h"
+#include "app/views/pcfg_sweep_view.h"
 #include "tests/http/batch_runner.h"
 #include "tests/store/store_test_support.h"
 #include "tests/ui/ui_driver.h"
@@ -103,4 +105,57 @@ TEST_CASE("a batch ARC run records what counts its prompts, and the import check
     CHECK(plan.truncation_check);
     CHECK(plan.counter == "cl100k_base");
     CHECK(json::parse(plan.run.parameters).at("counter") == "cl100k_base");
+}
+
+// The task's answer, where the prompt ends "...;INPUT,": the input itself.
+gpm::testing::FakeAnswer EchoAnswer(const json& body, bool) {
+    const std::string prompt = body.at("prompt").get<std::string>();
+    const std::string last = prompt.substr(prompt.rfind(';') + 1);
+    json choice = {{"index", 0}, {"finish_reason", "stop"}, {"text", last.substr(0, last.find(','))}};
+    return {200, {{"id", "cmpl-x"}, {"object", "text_completion"}, {"choices", json::array({choice})}}};
+}
+
+TEST_CASE("window: the PCFG sweep view lists a batch run as one, and its menu imports the results") {
+    TempDir dir;
+    const std::string store_path = gpm::testing::FreshStore("batch-window-pcfg");
+    const auto r = RunGpm({"batch", "export", "pcfg", "--k", "2", "--w", "1", "--runs", "3", "--model", "openai:m",
+                           "--base-url", "http://127.0.0.1:9/v1", "--server", "vllm", "--store", store_path, "--out",
+                           dir / "p.jsonl", "--quiet"},
+                          dir.Path(), {{"GPM_STORE", store_path}});
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    const std::string id = RunIdOf(r.out);
+    REQUIRE(gpm::testing::RunFakeBatch(dir / "p.jsonl", dir / "r.jsonl", EchoAnswer) == 3);
+
+    gpm::AppState state;
+    state.view = "pcfg-sweep";
+    gpm::testing::UiDriver ui(state);
+    auto* view = dynamic_cast<gpm::PcfgSweepView*>(ui.wb->FindView("pcfg-sweep"));
+    REQUIRE(view);
+    ui.Frame();
+    REQUIRE(view->Runs().size() == 1);
+    // Before: listed as "(cancelled)", with no way to import from the view.
+    CHECK(view->Runs()[0].status == gpm::kRunExported);
+
+    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
+    ui.Frame();
+    ui.IO().MouseDown[1] = true;
+    ui.Frame();
+    ui.IO().MouseDown[1] = false;
+    ui.Frame();
+    ui.Click("pcfg-sweep/import");
+    ui.Frame();
+    gpm::BatchImportDialog& dialog = ui.wb->BatchImport();
+    CHECK(dialog.RunId() == id);
+    dialog.Path() = dir / "r.jsonl";
+    ui.Frame();
+    ui.Click("batch_import/import");
+    for (int i = 0; i < 2000 && dialog.Running(); ++i) ui.Frame();
+    ui.Frame();
+    REQUIRE_FALSE(dialog.Running());
+    CHECK(dialog.Report().find("imported 3 items (3 answers, 0 model errors)") != std::string::npos);
+    // The view reads its runs again and shows the imported one, finished.
+    REQUIRE(view->Runs().size() == 1);
+    CHECK(view->Runs()[0].status == gpm::kRunFinished);
+    CHECK(view->Runs()[0].results.size() == 3);
+    CHECK(view->ShownRunId() == id);
 }
