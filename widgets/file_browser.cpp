@@ -82,6 +82,12 @@ bool DrawFileBrowser(const char* id, FileBrowserState& s, const FileBrowserOptio
     }
     if (s.entries.empty() && s.error.empty()) ImGui::TextDisabled("(nothing to show here)");
     ImGui::EndChild();
+    // Enter after a click on an entry (the path field does not have the keyboard then):
+    // the caller opens a folder, takes a file.
+    if (!ImGui::GetIO().WantTextInput && ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) &&
+        (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
+         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter))))
+        chosen = true;
     ImGui::PopID();
     return chosen;
 }

@@ -26,8 +26,10 @@ struct FileBrowserOptions {
     float height = 260.0f;
 };
 
-// Draws the path field and the listing. Returns true when the user chose: Enter in
-// the field, or a double click on a file (a double click on a folder opens it).
+// Draws the path field and the listing. Returns true when the user chose: Enter (in
+// the field, or after clicking an entry), or a double click on a file (a double click
+// on a folder opens it). What Enter chose may be a folder: the caller opens it or,
+// choosing folders, takes it.
 bool DrawFileBrowser(const char* id, FileBrowserState& state, const FileBrowserOptions& options);
 
 // Lists `folder` next (absolute, normalised), with it as the path.

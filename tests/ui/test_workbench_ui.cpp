@@ -14,6 +14,7 @@
 
 #include "app/ui/keys.h"
 #include "app/ui/text.h"
+#include "widgets/file_browser.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_state.h"
 #include "app/sources/tokenizer_source.h"
@@ -441,4 +442,27 @@ TEST_CASE("a user without the npm cache finds the encodings in the folder setup 
     REQUIRE(dirs.size() == 2);
     CHECK(dirs.front().find(empty) == 0);  // the user's cache first
     CHECK(dirs.back() == gpm::kSystemEncodingsDir);
+}
+
+TEST_CASE("Open scene: Enter after a click on a folder opens the folder; on a scene file opens the scene") {
+    // Before: only a double click opened a folder; Enter after a click did nothing.
+    const auto root = std::filesystem::path(GPM_BINARY_DIR) / "test-scratch" / "enter-browser";
+    std::filesystem::remove_all(root);
+    std::filesystem::create_directories(root / "scenes");
+    std::filesystem::copy_file(std::filesystem::path(GPM_SOURCE_DIR) / "assets/scenes/pcfg_small.json",
+                               root / "scenes" / "pcfg.json");
+    UiDriver ui;
+    ui.Key('O', true);
+    ui.Frame();
+    gpm::widgets::FileBrowserState& browser = ui.wb->SceneBrowser();
+    gpm::widgets::OpenFolder(browser, root.string());
+    ui.Frame();
+    ui.Click("scene/entry/scenes");
+    ui.Key(gpm::keys::kEnter);
+    CHECK(browser.folder == (root / "scenes").string());
+    ui.Click("scene/entry/pcfg.json");
+    ui.Key(gpm::keys::kEnter);
+    ui.Frame();
+    CHECK(ui.wb->ActiveView()->Name() == "pcfg");
+    CHECK_FALSE(ui.Shows("scene/ok"));  // the dialog closed
 }
