@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 struct ImDrawData;
@@ -81,5 +82,24 @@ std::unique_ptr<Backend> CreateWindowBackend(Size size, const std::string& title
 
 // True when a window can be opened (a display is set and GLFW initialises).
 bool WindowSystemAvailable();
+
+// Loads the offscreen library (Mesa and LLVM) and makes one throwaway context on a
+// thread of its own: most of a process's first offscreen context is that one-time
+// work, which can overlap the loading of the data (`gpm snapshot`). Wait() (or the
+// destructor) joins the thread; an offscreen backend created after it starts warm.
+// Failures are left to the backend's creation, which explains them.
+class OffscreenWarmup {
+public:
+    OffscreenWarmup();
+    ~OffscreenWarmup() { Wait(); }
+    OffscreenWarmup(const OffscreenWarmup&) = delete;
+    OffscreenWarmup& operator=(const OffscreenWarmup&) = delete;
+    void Wait() {
+        if (m_thread.joinable()) m_thread.join();
+    }
+
+private:
+    std::thread m_thread;
+};
 
 }  // namespace gpm::render

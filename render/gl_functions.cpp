@@ -124,6 +124,20 @@ Image ReadFrame(Size framebuffer) {
     return image;
 }
 
+Image ImageFromGlRows(const std::uint8_t* rgba, Size framebuffer) {
+    Image image;
+    image.width = std::max(framebuffer.width, 0);
+    image.height = std::max(framebuffer.height, 0);
+    const std::size_t row = static_cast<std::size_t>(image.width) * 4;
+    image.rgba.resize(row * static_cast<std::size_t>(image.height));
+    for (int y = 0; y < image.height; ++y) {
+        std::uint8_t* dst = image.rgba.data() + row * static_cast<std::size_t>(y);
+        std::memcpy(dst, rgba + row * static_cast<std::size_t>(image.height - 1 - y), row);
+        for (std::size_t i = 3; i < row; i += 4) dst[i] = 255;  // alpha blended like colour: see ReadFrame
+    }
+    return image;
+}
+
 void ReloadFonts() {
     ImGui_ImplOpenGL3_DestroyFontsTexture();
     ImGui_ImplOpenGL3_CreateFontsTexture();

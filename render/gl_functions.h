@@ -65,6 +65,9 @@ std::string DescribeContext();
 // Viewport, clear to kBackground, draw ImGui's data.
 void DrawFrame(ImDrawData* draw_data, Size framebuffer);
 // Reads the bound read buffer: RGBA8, top row first, alpha 255.
+// An image of the frame in `rgba`, GL's rows (bottom first), top first and opaque:
+// the OSMesa backend's frame is in its own buffer, so no glReadPixels is needed.
+Image ImageFromGlRows(const std::uint8_t* rgba, Size framebuffer);
 Image ReadFrame(Size framebuffer);
 // DestroyFontsTexture + CreateFontsTexture.
 void ReloadFonts();

@@ -113,7 +113,8 @@ public:
 
     Image Capture() override {
         MakeCurrent();
-        return ReadFrame(m_size);
+        g_gl.Finish();  // OSMesa draws into m_pixels: done once GL is
+        return ImageFromGlRows(m_pixels.data(), m_size);
     }
 
     void Present() override {}
@@ -219,6 +220,22 @@ std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std
 
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
     return detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
+}
+
+OffscreenWarmup::OffscreenWarmup() {
+    m_thread = std::thread([] {
+        std::string error;
+        const detail::OsMesaApi* api = detail::OpenOsMesa(detail::kOsMesaLibrary, &error);
+        if (!api) return;
+        const int attributes[] = {detail::kOsMesaFormat, detail::kOsMesaRgba, detail::kOsMesaDepthBits, 0,
+                                  detail::kOsMesaStencilBits, 0, detail::kOsMesaAccumBits, 0, 0};
+        detail::OsMesaContext context = api->CreateContextAttribs(attributes, nullptr);
+        if (!context) return;
+        std::uint8_t pixel[4] = {};
+        api->MakeCurrent(context, pixel, detail::kGlUnsignedByte, 1, 1);  // the driver's screen is made here
+        api->MakeCurrent(nullptr, nullptr, 0, 0, 0);
+        api->DestroyContext(context);
+    });
 }
 
 }  // namespace gpm::render

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -44,27 +45,14 @@ void AppendChunk(std::vector<unsigned char>& out, const char* type, const unsign
 
 // RGB, filter 0 on every row, zlib's deflate at level 1: 6-11 ms at 1280x800 where
 // stb's encoder with the same settings takes 28-33 ms, and the file is a little
-// smaller (BENCHMARKS.md, BM_PngWrite).
+// smaller (BENCHMARKS.md, BM_PngWrite). Rows go to deflate a strip at a time, so that
+// no frame-sized copy of the pixels is made (memory, and the page faults of touching it).
 bool EncodeFast(const Image& image, std::vector<unsigned char>* out) {
     const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
-    std::vector<unsigned char> raw(row * static_cast<std::size_t>(image.height));
-    for (int y = 0; y < image.height; ++y) {
-        unsigned char* dst = &raw[row * static_cast<std::size_t>(y)];
-        const std::uint8_t* src = &image.rgba[static_cast<std::size_t>(y) * image.width * 4];
-        *dst++ = 0;  // filter: none
-        for (int x = 0; x < image.width; ++x, src += 4, dst += 3) std::memcpy(dst, src, 3);
-    }
+    const int strip_rows = std::max(1, static_cast<int>((64u << 10) / row));
+    std::vector<unsigned char> strip(row * static_cast<std::size_t>(strip_rows));
     z_stream z{};
     if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return false;
-    std::vector<unsigned char> compressed(deflateBound(&z, static_cast<uLong>(raw.size())));
-    z.next_in = raw.data();
-    z.avail_in = static_cast<uInt>(raw.size());
-    z.next_out = compressed.data();
-    z.avail_out = static_cast<uInt>(compressed.size());
-    const int done = deflate(&z, Z_FINISH);
-    compressed.resize(z.total_out);
-    deflateEnd(&z);
-    if (done != Z_STREAM_END) return false;
     static const unsigned char kSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
     out->assign(kSignature, kSignature + sizeof kSignature);
     std::vector<unsigned char> header;
@@ -72,7 +60,39 @@ bool EncodeFast(const Image& image, std::vector<unsigned char>* out) {
     AppendBigEndian(header, static_cast<std::uint32_t>(image.height));
     header.insert(header.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, filter set 0, no interlace
     AppendChunk(*out, "IHDR", header.data(), header.size());
-    AppendChunk(*out, "IDAT", compressed.data(), compressed.size());
+    // The IDAT chunk is written in place: its length and CRC once deflate is done.
+    const std::size_t idat = out->size();
+    AppendBigEndian(*out, 0);
+    out->insert(out->end(), {'I', 'D', 'A', 'T'});
+    unsigned char chunk[64u << 10];
+    int status = Z_OK;
+    for (int y = 0; y < image.height; y += strip_rows) {
+        const int rows = std::min(strip_rows, image.height - y);
+        unsigned char* dst = strip.data();
+        for (int r = 0; r < rows; ++r) {
+            const std::uint8_t* src = &image.rgba[static_cast<std::size_t>(y + r) * image.width * 4];
+            *dst++ = 0;  // filter: none
+            for (int x = 0; x < image.width; ++x, src += 4, dst += 3) std::memcpy(dst, src, 3);
+        }
+        const bool last = y + rows >= image.height;
+        z.next_in = strip.data();
+        z.avail_in = static_cast<uInt>(row * static_cast<std::size_t>(rows));
+        // Until deflate has taken the strip (output space left over) and, at the end,
+        // written the stream's end. Z_BUF_ERROR (no progress possible) is not an error.
+        do {
+            z.next_out = chunk;
+            z.avail_out = sizeof chunk;
+            status = deflate(&z, last ? Z_FINISH : Z_NO_FLUSH);
+            if (status == Z_STREAM_ERROR) break;
+            out->insert(out->end(), chunk, chunk + (sizeof chunk - z.avail_out));
+        } while (z.avail_out == 0 || (last && status == Z_OK));
+        if (status == Z_STREAM_ERROR) break;
+    }
+    deflateEnd(&z);
+    if (status != Z_STREAM_END) return false;
+    const std::size_t size = out->size() - idat - 8;
+    for (int i = 0; i < 4; ++i) (*out)[idat + static_cast<std::size_t>(i)] = static_cast<unsigned char>(size >> (24 - 8 * i));
+    AppendBigEndian(*out, static_cast<std::uint32_t>(crc32(0, out->data() + idat + 4, static_cast<uInt>(size + 4))));
     AppendChunk(*out, "IEND", nullptr, 0);
     return true;
 }

@@ -17,6 +17,7 @@
 #include "app/snapshot.h"
 #include "app/views/arc/arc_state.h"
 #include "app/workbench.h"
+#include "render/backend.h"
 #include "render/png.h"
 #include "tasks/core/error.h"
 
@@ -104,6 +105,8 @@ SnapshotData LoadSnapshotData(const SnapshotOptions& o, const AppState& scene, E
 int RunSnapshot(const SnapshotOptions& o) {
     const std::string command = "gpm " + o.command;
     try {
+        // Mesa and LLVM load on a thread while the tasks and the run are read.
+        render::OffscreenWarmup warmup;
         // The run first: its folder, format and alphabet shape the scene.
         std::unique_ptr<ExperimentStore> store;
         std::optional<StoredArcRun> run;
@@ -114,6 +117,7 @@ int RunSnapshot(const SnapshotOptions& o) {
         const SnapshotData data = LoadSnapshotData(o, state, store.get(), run);
         for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
         if (!data.warning.empty()) std::fprintf(stderr, "%s: %s\n", command.c_str(), data.warning.c_str());
+        warmup.Wait();
         SnapshotTimings t;
         OffscreenRenderer renderer;
         const render::Image image = renderer.Render(state, data.arc, data.shown, o.frames, &t);
