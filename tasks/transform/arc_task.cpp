@@ -6,6 +6,7 @@
 #include "tasks/transform/arc_task.h"
 
 #include <algorithm>
+#include <thread>
 #include <cctype>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -112,16 +113,39 @@ std::vector<std::filesystem::path> ListJsonFiles(const std::filesystem::path& fo
     return files;
 }
 
-void LoadFiles(const std::vector<std::filesystem::path>& files, const std::string& split, ArcTaskSet& set) {
-    set.tasks.reserve(set.tasks.size() + files.size());
-    for (const auto& file : files) {
+// Files [begin, end) in order into `set`.
+void LoadRange(const std::vector<std::filesystem::path>& files, size_t begin, size_t end, const std::string& split,
+               ArcTaskSet& set) {
+    for (size_t i = begin; i < end; ++i) {
         try {
-            ArcTask task = LoadArcTaskFile(file);
+            ArcTask task = LoadArcTaskFile(files[i]);
             task.split = split;
             set.tasks.push_back(std::move(task));
         } catch (const InputError& e) {
             set.errors.emplace_back(e.what());
         }
+    }
+}
+
+// Parsing is most of loading a corpus (800 files: ~70 ms on one core), so contiguous
+// parts are parsed on up to 4 threads and joined in order: the set and its error list
+// are the same as from one thread.
+void LoadFiles(const std::vector<std::filesystem::path>& files, const std::string& split, ArcTaskSet& set) {
+    constexpr size_t kFilesPerThread = 64;  // fewer files are not worth a thread
+    const size_t threads = std::clamp<size_t>(std::min<size_t>(std::thread::hardware_concurrency(), 4), 1,
+                                              std::max<size_t>(1, files.size() / kFilesPerThread));
+    std::vector<ArcTaskSet> parts(threads);
+    std::vector<std::thread> workers;
+    for (size_t t = 1; t < threads; ++t)
+        workers.emplace_back([&, t] {
+            LoadRange(files, files.size() * t / threads, files.size() * (t + 1) / threads, split, parts[t]);
+        });
+    LoadRange(files, 0, files.size() / threads, split, parts[0]);
+    for (std::thread& w : workers) w.join();
+    set.tasks.reserve(set.tasks.size() + files.size());
+    for (ArcTaskSet& part : parts) {
+        for (ArcTask& task : part.tasks) set.tasks.push_back(std::move(task));
+        for (std::string& error : part.errors) set.errors.push_back(std::move(error));
     }
 }
 
