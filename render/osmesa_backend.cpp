@@ -1,6 +1,6 @@
 // Offscreen frames through OSMesa (Mesa's llvmpipe), opened with dlopen so that no GL
 // library is linked (docs/ARCHITECTURE.md, platform facts). The frame is drawn into a buffer of
-// ours; Capture() reads it back with glReadPixels.
+// ours; Capture() takes it from there (no glReadPixels).
 #include "render/osmesa_backend.h"
 
 #include <dlfcn.h>

@@ -42,6 +42,26 @@ printf 'snapshot 007bbfb7: median %s s, peak %s MiB (%s runs)\n' \
   "$(cut -d' ' -f1 "$work/single" | median)" \
   "$(cut -d' ' -f2 "$work/single" | max | awk '{ printf "%.1f", $1 / 1024 }')" "$runs"
 
+# 1b. Side by side: headless Chromium screenshotting the same task drawn as HTML
+# (tests/bench/arc_task_html.py), at the same size, the same number of runs.
+chromium=$(command -v chromium || command -v chromium-browser || true)
+if [ -n "$chromium" ]; then
+  python3 "$here/tests/bench/arc_task_html.py" "$arc/training/007bbfb7.json" "$work/task.html"
+  : >"$work/chromium"
+  for _ in $(seq "$runs"); do
+    timed "$work/chromium" "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+      --user-data-dir="$work/chromium-profile" --window-size=1280,800 --screenshot="$work/chromium.png" \
+      "file://$work/task.html"
+  done
+  ours=$(cut -d' ' -f1 "$work/single" | median)
+  theirs=$(cut -d' ' -f1 "$work/chromium" | median)
+  printf 'headless Chromium %s, same task as HTML: median %s s, peak %s MiB (largest process); gpm snapshot is %.1fx faster\n' \
+    "$("$chromium" --version 2>/dev/null | awk '{ print $2 }')" "$theirs" \
+    "$(cut -d' ' -f2 "$work/chromium" | max | awk '{ printf "%.1f", $1 / 1024 }')" "$(echo "$theirs / $ours" | bc -l)"
+else
+  echo "headless Chromium: not installed (scripts/bench export installs it), so not compared"
+fi
+
 # 2. A stored run over the corpus (builtin:identity: no server), whose answers are shown.
 "$gpm" eval arc --arc-dir "$arc" --model builtin:identity --quiet >/dev/null || true
 # 3. The first 40 tasks: one snapshot process per test input, against one export.
