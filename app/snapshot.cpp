@@ -24,6 +24,12 @@ double MsSince(std::chrono::steady_clock::time_point& t) {
 OffscreenRenderer::OffscreenRenderer() = default;
 OffscreenRenderer::~OffscreenRenderer() = default;
 
+void OffscreenRenderer::Adopt(std::unique_ptr<UiHost> host, render::Size size) {
+    m_host = std::move(host);
+    m_size = size;
+    m_used = false;
+}
+
 render::Image OffscreenRenderer::Render(const AppState& state, std::shared_ptr<const ArcSource> arc,
                                         const ShownResults& shown, int frames, SnapshotTimings* timings) {
     SnapshotTimings local;

@@ -43,6 +43,9 @@ public:
     render::Image Render(const AppState& state, std::shared_ptr<const ArcSource> arc, const ShownResults& shown,
                          int frames = 3, SnapshotTimings* timings = nullptr);
 
+    // Draws with `host` (just created, of `size`) instead of making one.
+    void Adopt(std::unique_ptr<UiHost> host, render::Size size);
+
 private:
     std::unique_ptr<UiHost> m_host;
     render::Size m_size;

@@ -39,6 +39,12 @@ public:
 
     ImGuiIO& IO();
     render::Backend& Backend() { return *m_backend; }
+    // Made on a thread of its own: that thread lets go of the GL context; the thread
+    // that joins it uses the host from then on.
+    void ReleaseThread() {
+        m_backend->PrepareDeviceObjects();
+        m_backend->ReleaseThread();
+    }
     render::FontSet& Fonts() { return *m_fonts; }
     bool IsWindow() const { return m_backend->IsWindow(); }
 

@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 struct ImDrawData;
@@ -64,6 +63,12 @@ public:
     // GL version and renderer, e.g. "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)":
     // goldens belong to one context path, so logs and test messages name it.
     virtual std::string ContextDescription() const { return {}; }
+    // Lets go of the GL context on this thread, so that another thread can use the
+    // backend from then on (a host made on a thread while data loads: gpm snapshot).
+    virtual void ReleaseThread() {}
+    // Compiles the renderer's shaders and makes its font texture now rather than in
+    // the first frame (on the thread that makes the host, while data loads).
+    virtual void PrepareDeviceObjects() {}
     // Moves the renderer's bindings from the ImGui context `previous` to the current
     // one (a fresh context; the caller destroys `previous` afterwards), keeping the GL
     // context: the next frames come out exactly as from a new backend, without the cost
@@ -82,24 +87,5 @@ std::unique_ptr<Backend> CreateWindowBackend(Size size, const std::string& title
 
 // True when a window can be opened (a display is set and GLFW initialises).
 bool WindowSystemAvailable();
-
-// Loads the offscreen library (Mesa and LLVM) and makes one throwaway context on a
-// thread of its own: most of a process's first offscreen context is that one-time
-// work, which can overlap the loading of the data (`gpm snapshot`). Wait() (or the
-// destructor) joins the thread; an offscreen backend created after it starts warm.
-// Failures are left to the backend's creation, which explains them.
-class OffscreenWarmup {
-public:
-    OffscreenWarmup();
-    ~OffscreenWarmup() { Wait(); }
-    OffscreenWarmup(const OffscreenWarmup&) = delete;
-    OffscreenWarmup& operator=(const OffscreenWarmup&) = delete;
-    void Wait() {
-        if (m_thread.joinable()) m_thread.join();
-    }
-
-private:
-    std::thread m_thread;
-};
 
 }  // namespace gpm::render

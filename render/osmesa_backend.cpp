@@ -147,6 +147,13 @@ public:
 
     Size FramebufferSize() const override { return m_size; }
     bool IsWindow() const override { return false; }
+    // Each call above makes the context current first, on whichever thread calls it.
+    void ReleaseThread() override { m_api->MakeCurrent(nullptr, nullptr, 0, 0, 0); }
+    void PrepareDeviceObjects() override {
+        MakeCurrent();
+        ImGui_ImplOpenGL3_CreateDeviceObjects();
+        m_frame_started = true;  // a font atlas rebuilt from here on is uploaded again
+    }
     std::string ContextDescription() const override { return m_description; }
 
 private:
@@ -220,22 +227,6 @@ std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std
 
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
     return detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
-}
-
-OffscreenWarmup::OffscreenWarmup() {
-    m_thread = std::thread([] {
-        std::string error;
-        const detail::OsMesaApi* api = detail::OpenOsMesa(detail::kOsMesaLibrary, &error);
-        if (!api) return;
-        const int attributes[] = {detail::kOsMesaFormat, detail::kOsMesaRgba, detail::kOsMesaDepthBits, 0,
-                                  detail::kOsMesaStencilBits, 0, detail::kOsMesaAccumBits, 0, 0};
-        detail::OsMesaContext context = api->CreateContextAttribs(attributes, nullptr);
-        if (!context) return;
-        std::uint8_t pixel[4] = {};
-        api->MakeCurrent(context, pixel, detail::kGlUnsignedByte, 1, 1);  // the driver's screen is made here
-        api->MakeCurrent(nullptr, nullptr, 0, 0, 0);
-        api->DestroyContext(context);
-    });
 }
 
 }  // namespace gpm::render

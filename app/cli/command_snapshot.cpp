@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "app/app_state.h"
 #include "app/sources/arc_source.h"
@@ -16,6 +17,7 @@
 #include "app/scene.h"
 #include "app/snapshot.h"
 #include "app/views/arc/arc_state.h"
+#include "app/ui_host.h"
 #include "app/workbench.h"
 #include "render/backend.h"
 #include "render/png.h"
@@ -91,9 +93,9 @@ int OpenSnapshotRun(const SnapshotOptions& o, std::unique_ptr<ExperimentStore>* 
 }
 
 SnapshotData LoadSnapshotData(const SnapshotOptions& o, const AppState& scene, ExperimentStore* store,
-                              const std::optional<StoredArcRun>& run) {
+                              const std::optional<StoredArcRun>& run, int threads) {
     SnapshotData data;
-    data.arc = std::make_shared<const ArcSource>(LoadArcSource(o.arc_dir, scene.data.arc_dir, scene.data.split));
+    data.arc = std::make_shared<const ArcSource>(LoadArcSource(o.arc_dir, scene.data.arc_dir, scene.data.split, threads));
     if (run && store) {
         data.run = run;
         data.shown.arc = ArcResultsOver(store->Results(run->run.id), *data.arc, &data.warning);
@@ -105,8 +107,6 @@ SnapshotData LoadSnapshotData(const SnapshotOptions& o, const AppState& scene, E
 int RunSnapshot(const SnapshotOptions& o) {
     const std::string command = "gpm " + o.command;
     try {
-        // Mesa and LLVM load on a thread while the tasks and the run are read.
-        render::OffscreenWarmup warmup;
         // The run first: its folder, format and alphabet shape the scene.
         std::unique_ptr<ExperimentStore> store;
         std::optional<StoredArcRun> run;
@@ -114,12 +114,34 @@ int RunSnapshot(const SnapshotOptions& o) {
         const AppState state = SnapshotScene(o, run);
         if (const std::string conflict = OutputConflict("--out", o.out, SnapshotReadPaths(o, state)); !conflict.empty())
             throw InputError(conflict);
-        const SnapshotData data = LoadSnapshotData(o, state, store.get(), run);
+        // The GL context (Mesa and LLVM loaded, most of its cost) is made on a thread
+        // while the tasks are read; a failure is left to Render, which says why.
+        const render::Size size{state.window_width, state.window_height};
+        std::unique_ptr<UiHost> host;
+        double host_ms = 0;
+        std::thread make_host([&host, &host_ms, size] {
+            const auto start = std::chrono::steady_clock::now();
+            std::string ignored;
+            host = UiHost::CreateOffscreen(size, &ignored);
+            if (host) host->ReleaseThread();
+            host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        });
+        const auto data_start = std::chrono::steady_clock::now();
+        SnapshotData data;
+        try {
+            // One thread: the other core makes the GL context meanwhile (0.01 s less).
+            data = LoadSnapshotData(o, state, store.get(), run, 1);
+        } catch (...) {
+            make_host.join();
+            throw;
+        }
+        const double data_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - data_start).count();
+        make_host.join();
         for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
         if (!data.warning.empty()) std::fprintf(stderr, "%s: %s\n", command.c_str(), data.warning.c_str());
-        warmup.Wait();
         SnapshotTimings t;
         OffscreenRenderer renderer;
+        if (host) renderer.Adopt(std::move(host), size);
         const render::Image image = renderer.Render(state, data.arc, data.shown, o.frames, &t);
         std::string error;
         const auto png_start = std::chrono::steady_clock::now();
@@ -129,9 +151,9 @@ int RunSnapshot(const SnapshotOptions& o) {
         }
         if (o.timings)
             std::fprintf(stderr,
-                         "timings: view+results %.1f ms, GL context %.1f ms, first frame %.1f ms, %d more frames %.1f ms (only the last drawn), "
-                         "capture %.1f ms, PNG %.1f ms\n",
-                         t.load_ms, t.context_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms,
+                         "timings: tasks and run %.1f ms beside the GL context and shaders %.1f ms (a thread), views %.1f ms, "
+                         "first frame %.1f ms, %d more frames %.1f ms (only the last drawn), capture %.1f ms, PNG %.1f ms\n",
+                         data_ms, host_ms + t.context_ms, t.load_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms,
                          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - png_start).count());
         return kExitOk;
     } catch (const InputError& e) {

@@ -50,9 +50,10 @@ AppState SnapshotScene(const SnapshotOptions& options, const std::optional<Store
 // a store that cannot be opened (the message printed), else 0. Throws InputError.
 int OpenSnapshotRun(const SnapshotOptions& options, std::unique_ptr<ExperimentStore>* store,
                     std::optional<StoredArcRun>* run);
-// Loads the scene's tasks and the run's results over them. Throws InputError / StoreError.
+// Loads the scene's tasks (on `threads`: see LoadArcTasks) and the run's results over
+// them. Throws InputError / StoreError.
 SnapshotData LoadSnapshotData(const SnapshotOptions& options, const AppState& scene, ExperimentStore* store,
-                              const std::optional<StoredArcRun>& run);
+                              const std::optional<StoredArcRun>& run, int threads = 0);
 // The scene file, the tasks, an alphabet file and the store: what an output must not
 // overwrite.
 ReadPaths SnapshotReadPaths(const SnapshotOptions& options, const AppState& scene);

@@ -32,7 +32,8 @@ static bool IsDemoDir(const std::string& path) {
     return !ec1 && !ec2 && a == b;
 }
 
-ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir, const std::string& split_name) {
+ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir, const std::string& split_name,
+                        int threads) {
     const auto split = ParseArcSplit(split_name);
     if (!split) throw InputError("--split: expected training, evaluation or all, got \"" + split_name + "\"");
     ArcSource source;
@@ -49,7 +50,7 @@ ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir
     // The shipped demo folder is named, not spelled out: its absolute path depends on
     // where the program was built, and goldens must not.
     if (source.label.empty()) source.label = IsDemoDir(source.path) ? "demo tasks" : source.path;
-    source.set = LoadArcTasks(source.path, *split);
+    source.set = LoadArcTasks(source.path, *split, threads);
     source.split = split_name;
     if (source.set.tasks.empty())
         throw InputError(source.path + ": no valid ARC task (" + std::to_string(source.set.errors.size()) +

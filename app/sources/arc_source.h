@@ -23,7 +23,9 @@ struct ArcSource {
 // format. Throws InputError saying what is wrong.
 std::vector<std::string> ArcAlphabetTokens(const std::string& spec, const std::string& format);
 
-// Picks the folder by the rules above and loads it. Throws InputError.
-ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir, const std::string& split);
+// Picks the folder by the rules above and loads it (`threads`: see LoadArcTasks).
+// Throws InputError.
+ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir, const std::string& split,
+                        int threads = 0);
 
 }  // namespace gpm

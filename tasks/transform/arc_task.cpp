@@ -130,10 +130,12 @@ void LoadRange(const std::vector<std::filesystem::path>& files, size_t begin, si
 // Parsing is most of loading a corpus (800 files: ~70 ms on one core), so contiguous
 // parts are parsed on up to 4 threads and joined in order: the set and its error list
 // are the same as from one thread.
-void LoadFiles(const std::vector<std::filesystem::path>& files, const std::string& split, ArcTaskSet& set) {
+void LoadFiles(const std::vector<std::filesystem::path>& files, const std::string& split, int max_threads,
+               ArcTaskSet& set) {
     constexpr size_t kFilesPerThread = 64;  // fewer files are not worth a thread
-    const size_t threads = std::clamp<size_t>(std::min<size_t>(std::thread::hardware_concurrency(), 4), 1,
-                                              std::max<size_t>(1, files.size() / kFilesPerThread));
+    const size_t wanted = max_threads > 0 ? static_cast<size_t>(max_threads)
+                                          : std::min<size_t>(std::thread::hardware_concurrency(), 4);
+    const size_t threads = std::clamp<size_t>(wanted, 1, std::max<size_t>(1, files.size() / kFilesPerThread));
     std::vector<ArcTaskSet> parts(threads);
     std::vector<std::thread> workers;
     for (size_t t = 1; t < threads; ++t)
@@ -182,7 +184,7 @@ std::optional<ArcSplit> ParseArcSplit(std::string_view name) {
     return std::nullopt;
 }
 
-ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split) {
+ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split, int threads) {
     const std::string label = where.string();
     const std::string problem = IsFolder(where) ? "" : PathProblem(where);
     if (problem == "no such file") throw InputError(label + ": no such file or folder");
@@ -211,7 +213,7 @@ ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split) {
             if (!present) throw InputError(label + ": no " + name + "/ folder");
             const auto files = ListJsonFiles(where / name);
             if (files.empty()) throw InputError((where / name).string() + ": no .json task files in this folder");
-            LoadFiles(files, name, set);
+            LoadFiles(files, name, threads, set);
         };
         if (split == ArcSplit::All) {
             // Either half alone is still a usable corpus.
@@ -228,7 +230,7 @@ ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split) {
             throw InputError(label + ": no " + split_name + "/ folder here, only task files (ask for all)");
         const auto files = ListJsonFiles(where);
         if (files.empty()) throw InputError(label + ": no .json task files in this folder");
-        LoadFiles(files, "", set);
+        LoadFiles(files, "", threads, set);
     }
     std::sort(set.tasks.begin(), set.tasks.end(), [](const ArcTask& a, const ArcTask& b) {
         return a.split != b.split ? a.split < b.split : a.id < b.id;

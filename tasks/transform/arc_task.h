@@ -54,7 +54,8 @@ struct ArcTaskSet {
 // A single bad file gives no tasks and one error. A plain folder (non-recursive) or a
 // single file has no splits: its tasks get split "" and only All is accepted (a
 // training or evaluation split there is an InputError). A training/evaluation folder
-// needs the split asked for (All takes whichever of the two exist).
-ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split = ArcSplit::All);
+// needs the split asked for (All takes whichever of the two exist). Files are parsed
+// on up to `threads` threads (0: one a core, at most 4); the result is the same.
+ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split = ArcSplit::All, int threads = 0);
 
 }  // namespace gpm
