@@ -14,6 +14,7 @@
 #include "app/ui/keys.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_state.h"
+#include "widgets/item_registry.h"
 #include "render/png.h"
 #include "tests/skip.h"
 #include "tests/ui/ui_driver.h"
@@ -168,6 +169,70 @@ TEST_CASE("the answer editor: strokes are one undo step, fill takes the connecte
     editor.Resize(0, 99);  // clamped to ARC's 1..30
     CHECK(editor.Current().rows == 1);
     CHECK(editor.Current().cols == 30);
+}
+
+TEST_CASE("the answer editor: a rectangle is filled, moved (what it leaves is 0), copied and pasted, one undo step each") {
+    gpm::GridEditor editor(gpm::GridFromRows({{3, 3, 0}, {3, 3, 0}, {0, 0, 1}}));
+    const gpm::CellRect block{1, 1, 0, 0};  // corners in any order
+    editor.MoveRect(block, 1, 1);
+    CHECK(editor.Current() == gpm::GridFromRows({{0, 0, 0}, {0, 3, 3}, {0, 3, 3}}));  // the 1 under it is covered
+    editor.Undo();
+    CHECK(editor.Current() == gpm::GridFromRows({{3, 3, 0}, {3, 3, 0}, {0, 0, 1}}));
+    editor.MoveRect(block, 0, 2);  // half of it off the grid: that half is lost
+    CHECK(editor.Current() == gpm::GridFromRows({{0, 0, 3}, {0, 0, 3}, {0, 0, 1}}));
+    editor.Undo();
+    editor.FillRect({0, 0, 2, 0}, 7);
+    CHECK(editor.Current() == gpm::GridFromRows({{7, 3, 0}, {7, 3, 0}, {7, 0, 1}}));
+    const gpm::Grid clip = editor.Copy({0, 0, 1, 1});
+    CHECK(clip == gpm::GridFromRows({{7, 3}, {7, 3}}));
+    editor.Paste(clip, 1, 2);
+    CHECK(editor.Current() == gpm::GridFromRows({{7, 3, 0}, {7, 3, 7}, {7, 0, 7}}));
+}
+
+TEST_CASE("answer yourself, Select: drag a rectangle, drag it elsewhere, a colour fills it, Ctrl+C / Ctrl+V") {
+    UiDriver ui;
+    ui.Click("nav/task/mirror_symmetric");
+    ui.Click("arc/answer");
+    gpm::GridEditor* editor = ui.Arc().AnswerEditor();
+    REQUIRE(editor != nullptr);
+    editor->Set(gpm::GridFromRows({{4, 4, 0, 0}, {4, 4, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}));
+    ui.Key('S');
+    ui.Frame();
+    const auto cell = [&](int row, int col) {
+        const gpm::widgets::RecordedItem* grid = gpm::widgets::FindRecordedItem("arc/answer/grid");
+        REQUIRE(grid != nullptr);
+        const float side = (grid->max.x - grid->min.x) / 4.0f;
+        return ImVec2(grid->min.x + (static_cast<float>(col) + 0.5f) * side,
+                      grid->min.y + (static_cast<float>(row) + 0.5f) * side);
+    };
+    const auto drag = [&](ImVec2 from, ImVec2 to) {
+        ui.IO().MousePos = from;
+        ui.Frame();
+        ui.IO().MouseDown[0] = true;
+        ui.Frame();
+        ui.IO().MousePos = to;
+        ui.Frame();
+        ui.IO().MouseDown[0] = false;
+        ui.Frame();
+    };
+    drag(cell(0, 0), cell(1, 1));  // selects the 4s
+    drag(cell(0, 1), cell(2, 3));  // from inside the selection: moves it two rows, two columns
+    const gpm::Grid moved = gpm::GridFromRows({{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 4, 4}, {0, 0, 4, 4}});
+    CHECK(editor->Current() == moved);
+    ui.Key('Z', /*ctrl=*/true);  // the move is one step
+    CHECK(editor->Current().At(0, 0) == 4);
+    ui.IO().KeyShift = true;
+    ui.Key('Z', /*ctrl=*/true);
+    ui.IO().KeyShift = false;
+    CHECK(editor->Current() == moved);
+    ui.Key('6');  // the selection follows its cells and takes the colour
+    CHECK(editor->Current() == gpm::GridFromRows({{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 6, 6}, {0, 0, 6, 6}}));
+    ui.Key('C', /*ctrl=*/true);
+    drag(cell(0, 0), cell(0, 0));  // a new selection of one cell
+    ui.Key('V', /*ctrl=*/true);
+    CHECK(editor->Current() == gpm::GridFromRows({{6, 6, 0, 0}, {6, 6, 0, 0}, {0, 0, 6, 6}, {0, 0, 6, 6}}));
+    ui.Key(gpm::keys::kDelete);  // the pasted cells are the selection now
+    CHECK(editor->Current() == gpm::GridFromRows({{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 6, 6}, {0, 0, 6, 6}}));
 }
 
 TEST_CASE("answer yourself: paint, undo, submit; scored like a model and stored as a run of \"human\"") {

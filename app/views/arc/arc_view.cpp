@@ -770,7 +770,8 @@ std::vector<Shortcut> ArcView::Shortcuts() const {
             {"T", "show or hide the expected answer"},
             {"Ctrl+E", "evaluate every task shown"},
             {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo a change of format, alphabet or example order"},
-            {"0 ... 9, F", "answering yourself: pick a colour, brush or fill"},
+            {"0 ... 9; B, F, S", "answering yourself: pick a colour; brush, fill or select"},
+            {"drag; Delete, Ctrl+C, Ctrl+V", "answering yourself, cells selected: move, clear, copy, paste them"},
             {"Ctrl+Z, Ctrl+Shift+Z", "answering yourself: undo, redo"},
             {"Enter", "answering yourself: submit, scored and stored as \"human\""}};
 }

@@ -14,15 +14,17 @@
 
 namespace gpm {
 
-// Palette, Fill (F), rows x cols, Clear, Undo, Redo on one line (the caller may go on
-// with SameLine).
+// Palette, Brush (B) / Fill (F) / Select (S), rows x cols, Clear, Undo, Redo (the
+// caller may go on with SameLine). Recorded also as PREFIX/brush and PREFIX/select.
 void GridToolbar(const std::string& prefix, PaintTool& tool, GridEditor& editor);
 // The grid being painted, fitted in `box`: a press paints (one undo step a stroke)
 // or fills.
 void PaintableGrid(const std::string& prefix, const char* caption, PaintTool& tool, GridEditor& editor, ImVec2 box,
                    const widgets::GridViewOptions& options);
-// The keys of the tools while a grid is painted: digits pick a colour, F the bucket,
-// Ctrl+Z / Ctrl+Shift+Z undo and redo. `typing`: a text field has the keyboard.
+// The keys of the tools while a grid is painted: digits pick a colour (and fill a
+// selection), B / F / S the brush, the bucket and Select, Ctrl+Z / Ctrl+Shift+Z undo
+// and redo; with a selection Delete clears it, Ctrl+C / Ctrl+V copy and paste it.
+// `typing`: a text field has the keyboard.
 void GridToolKeys(PaintTool& tool, GridEditor& editor, bool typing);
 
 }  // namespace gpm

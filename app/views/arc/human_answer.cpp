@@ -54,6 +54,44 @@ void GridEditor::Set(const Grid& grid) {
     m_grid = grid;
 }
 
+void GridEditor::FillRect(const CellRect& rect, std::uint8_t colour) {
+    Grid next = m_grid;
+    for (int r = std::max(0, rect.Top()); r <= std::min(rect.Bottom(), m_grid.rows - 1); ++r)
+        for (int c = std::max(0, rect.Left()); c <= std::min(rect.Right(), m_grid.cols - 1); ++c) next.At(r, c) = colour;
+    Set(next);
+}
+
+void GridEditor::MoveRect(const CellRect& rect, int rows, int cols) {
+    if (rows == 0 && cols == 0) return;
+    const Grid moved = Copy(rect);
+    Grid next = m_grid;
+    for (int r = std::max(0, rect.Top()); r <= std::min(rect.Bottom(), m_grid.rows - 1); ++r)
+        for (int c = std::max(0, rect.Left()); c <= std::min(rect.Right(), m_grid.cols - 1); ++c) next.At(r, c) = 0;
+    GridEditor placed(next);
+    placed.Paste(moved, std::max(0, rect.Top()) + rows, std::max(0, rect.Left()) + cols);
+    Set(placed.Current());
+}
+
+Grid GridEditor::Copy(const CellRect& rect) const {
+    const int top = std::max(0, rect.Top()), left = std::max(0, rect.Left());
+    const int bottom = std::min(rect.Bottom(), m_grid.rows - 1), right = std::min(rect.Right(), m_grid.cols - 1);
+    if (bottom < top || right < left) return Grid(0, 0);
+    Grid clip(bottom - top + 1, right - left + 1);
+    for (int r = top; r <= bottom; ++r)
+        for (int c = left; c <= right; ++c) clip.At(r - top, c - left) = m_grid.At(r, c);
+    return clip;
+}
+
+void GridEditor::Paste(const Grid& clip, int row, int col) {
+    Grid next = m_grid;
+    for (int r = 0; r < clip.rows; ++r)
+        for (int c = 0; c < clip.cols; ++c) {
+            const int to_r = row + r, to_c = col + c;
+            if (to_r >= 0 && to_c >= 0 && to_r < m_grid.rows && to_c < m_grid.cols) next.At(to_r, to_c) = clip.At(r, c);
+        }
+    Set(next);
+}
+
 void GridEditor::Undo() {
     if (m_undo.empty()) return;
     m_redo.push_back(std::move(m_grid));
