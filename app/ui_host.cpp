@@ -111,16 +111,55 @@ bool UiHost::Frame(Workbench& workbench, bool draw) {
     workbench.Frame();
     ImGui::Render();
     if (draw) m_backend->RenderDrawData(ImGui::GetDrawData());
-    if (std::string path; workbench.TakePngExport(&path)) {
+    if (PngExport png; workbench.TakePngExport(&png)) {
         std::string error;
         if (!draw) m_backend->RenderDrawData(ImGui::GetDrawData());
-        render::WritePng(path, m_backend->Capture(), &error);
-        workbench.FinishPngExport(path, error);
+        // The third frame of a new context is the first whose layout has settled (snapshot).
+        const render::Image image =
+            png.size ? CaptureAt(workbench, *png.size, 3, &error) : m_backend->Capture();
+        if (error.empty()) render::WritePng(png.path, image, &error);
+        workbench.FinishPngExport(png.path, error);
     }
     return true;
 }
 
 render::Image UiHost::Capture() { return m_backend->Capture(); }
+
+render::Image UiHost::CaptureAt(Workbench& workbench, render::Size size, int frames, std::string* error) {
+    ImGui::SetCurrentContext(m_context);
+    ImFontAtlas* atlas = ImGui::GetIO().Fonts;
+    ImFont* font = ImGui::GetIO().FontDefault;
+    ImGuiContext* own = ImGui::CreateContext(atlas);
+    ImGui::SetCurrentContext(own);
+    ImGuiIO& io = ImGui::GetIO();
+    io.FontDefault = font;
+    io.IniFilename = nullptr;
+    io.ConfigInputTextCursorBlink = false;
+    ApplyWorkbenchStyle();
+    PrepareOffscreenInput();
+    // Its frames lay the window out for their size: the window's own layout comes back.
+    AppState& state = workbench.State();
+    const LayoutState layout = state.layout;
+    const int width = state.window_width, height = state.window_height;
+    render::Image image;
+    if (m_backend->BeginTarget(size, error)) {
+        for (int i = 0; i < frames; ++i) {
+            m_backend->NewFrame();
+            io.DeltaTime = 1.0f / 60.0f;
+            ImGui::NewFrame();
+            workbench.Frame();
+            ImGui::Render();
+            if (i + 1 == frames) m_backend->RenderDrawData(ImGui::GetDrawData());
+        }
+        image = m_backend->EndTarget();
+    }
+    state.layout = layout;
+    state.window_width = width;
+    state.window_height = height;
+    ImGui::DestroyContext(own);
+    ImGui::SetCurrentContext(m_context);
+    return image;
+}
 
 void UiHost::Present() { m_backend->Present(); }
 

@@ -35,6 +35,11 @@ public:
     bool Reset(std::string* error);
     // Reads back the frame just drawn (call before Present).
     render::Image Capture();
+    // `workbench` drawn at another size, as a new host of that size would draw it (a
+    // fresh ImGui context sharing the fonts, `frames` frames, the last one drawn), into
+    // an offscreen framebuffer; the window and its ImGui context are left as they were.
+    // An empty image with *error set when the GL cannot.
+    render::Image CaptureAt(Workbench& workbench, render::Size size, int frames, std::string* error);
     void Present();
 
     ImGuiIO& IO();

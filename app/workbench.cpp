@@ -179,19 +179,23 @@ bool EndsWith(const std::string& s, const std::string& end) {
 }
 }  // namespace
 
-std::string Workbench::RequestPngExport(const std::string& path) {
+std::string Workbench::RequestPngExport(const std::string& path, std::optional<render::Size> size) {
     if (!EndsWith(path, ".png")) return path + ": the file name must end in .png";
+    if (size && (size->width < kMinExportSide || size->height < kMinExportSide || size->width > kMaxExportSide ||
+                 size->height > kMaxExportSide))
+        return "the size " + std::to_string(size->width) + " x " + std::to_string(size->height) + ": each side must be " +
+               std::to_string(kMinExportSide) + ".." + std::to_string(kMaxExportSide) + " pixels";
     if (std::string refused = RefuseOutput(path, m_store.get()); !refused.empty()) return refused;
-    m_png_due = path;
+    m_png_due = {path, size};
     m_png_frames = 0;
     return "";
 }
 
-bool Workbench::TakePngExport(std::string* path) {
+bool Workbench::TakePngExport(PngExport* png) {
     // The frame that closed the dialog still shows it: the next one is the view.
-    if (m_png_due.empty() || ++m_png_frames < 2) return false;
-    *path = m_png_due;
-    m_png_due.clear();
+    if (m_png_due.path.empty() || ++m_png_frames < 2) return false;
+    *png = m_png_due;
+    m_png_due = {};
     return true;
 }
 

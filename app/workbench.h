@@ -20,9 +20,18 @@
 #include "app/view.h"
 #include "widgets/file_browser.h"
 #include "app/view_host.h"
+#include "render/backend.h"
 #include "tasks/model/model.h"
 
 namespace gpm {
+
+// File > Export view as PNG: the file, and the size when it is not the window's.
+struct PngExport {
+    std::string path;
+    std::optional<render::Size> size;
+};
+// The sides Export view as PNG accepts at a chosen size.
+inline constexpr int kMinExportSide = 64, kMaxExportSide = 8192;
 
 class Workbench : public ViewHost {
 public:
@@ -63,12 +72,14 @@ public:
     bool quit_requested = false;
 
     // ---- exports from the File menu; outputs never replace a file or the store
-    // Asks for the next frame, as drawn, in a PNG file at the window's size (the
-    // host captures it: TakePngExport); returns why not ("" = asked).
-    std::string RequestPngExport(const std::string& path);
-    // For the host, after drawing a frame: the path to capture into, once a frame
-    // without the export dialog was drawn.
-    bool TakePngExport(std::string* path);
+    // Asks for the next frame in a PNG file: as drawn at the window's size, or drawn
+    // anew at `size` as `gpm snapshot --size` draws it (the host captures it:
+    // TakePngExport); returns why not ("" = asked).
+    std::string RequestPngExport(const std::string& path, std::optional<render::Size> size = std::nullopt);
+    void OpenPngExportDialog() { m_png_popup = true; }  // File > Export view as PNG...
+    // For the host, after drawing a frame: what to capture, once a frame without the
+    // export dialog was drawn.
+    bool TakePngExport(PngExport* png);
     void FinishPngExport(const std::string& path, const std::string& error);
     // Writes the results of the active view's shown run (jsonl or csv, by the file's
     // extension); returns why not ("" = written, said in the status line).
@@ -115,6 +126,7 @@ private:
     void HandleShortcuts();
     void DrawMenuBar();
     void DrawPopups();
+    void DrawPngSizeChoice();
     void DrawStatusBar();
     void CancelAll();
     bool AnyBusy() const;
@@ -125,8 +137,10 @@ private:
     std::string m_folder_split = "all";
     widgets::FileBrowserState m_browser;        // File > Open task folder
     widgets::FileBrowserState m_scene_browser;  // File > Open scene, Save scene as
-    std::string m_png_due;  // the export asked for, captured after the next frame
+    PngExport m_png_due;  // the export asked for (path "" = none), captured after the next frame
     int m_png_frames = 0;
+    bool m_png_at_size = false;               // the dialog's choice: drawn anew at m_png_size
+    render::Size m_png_size{1920, 1080};
 
     AppState m_state;
     ViewCatalog m_catalog;

@@ -65,7 +65,7 @@ void Workbench::DrawMenuBar() {
         if (ImGui::MenuItem("Save session", "Ctrl+S", false, !session_path.empty())) SaveSceneAs(session_path);
         if (ImGui::MenuItem("Save scene as...")) m_save_popup = true;
         ImGui::Separator();
-        if (ImGui::MenuItem("Export view as PNG...")) m_png_popup = true;
+        if (ImGui::MenuItem("Export view as PNG...")) OpenPngExportDialog();
         const View* shown = ActiveView();
         if (ImGui::MenuItem("Export run results...", nullptr, false, shown && !shown->ShownRunId().empty()))
             m_results_popup = true;
@@ -98,6 +98,36 @@ void Workbench::DrawMenuBar() {
         ImGui::EndMenu();
     }
     ImGui::EndMenuBar();
+}
+
+// Export view as PNG: the window as drawn, or the state drawn anew at another size.
+void Workbench::DrawPngSizeChoice() {
+    const ImVec2 window = ImGui::GetIO().DisplaySize;
+    ImGui::TextUnformatted("The view as a PNG file:");
+    char drawn[96];
+    std::snprintf(drawn, sizeof drawn, "as the window is drawn now (%.0f x %.0f)", window.x, window.y);
+    if (ImGui::RadioButton(drawn, !m_png_at_size)) m_png_at_size = false;
+    widgets::RecordItem("export/window_size");
+    if (ImGui::RadioButton("drawn anew at", m_png_at_size)) m_png_at_size = true;
+    widgets::RecordItem("export/other_size");
+    if (ImGui::IsItemHovered())
+        widgets::Tooltip("as gpm snapshot --size draws the same state: laid out for that size, nothing hovered or open");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!m_png_at_size);
+    for (int* side : {&m_png_size.width, &m_png_size.height}) {
+        ImGui::PushID(side);
+        // Room for the digits left of centre, where a click edits them.
+        ImGui::SetNextItemWidth(ImGui::CalcTextSize("00000000").x + ImGui::GetFrameHeight() * 2);
+        if (ImGui::InputInt("##side", side, 16, 128)) *side = std::clamp(*side, kMinExportSide, kMaxExportSide);
+        widgets::RecordItem(side == &m_png_size.width ? "export/width" : "export/height");
+        ImGui::PopID();
+        if (side == &m_png_size.width) {
+            ImGui::SameLine();
+            ImGui::TextUnformatted("x");
+            ImGui::SameLine();
+        }
+    }
+    ImGui::EndDisabled();
 }
 
 void Workbench::DrawPopups() {
@@ -164,7 +194,7 @@ void Workbench::DrawPopups() {
         if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
         const bool png = std::string(name) == "Export view as PNG";
         const View* view = ActiveView();
-        if (png) ImGui::Text("The window as it is now, %.0f x %.0f, as a PNG file:", ImGui::GetIO().DisplaySize.x, ImGui::GetIO().DisplaySize.y);
+        if (png) DrawPngSizeChoice();
         else ImGui::Text("The results of run %s, one line each (.jsonl) or as a table (.csv):", view ? view->ShownRunId().c_str() : "");
         ImGui::SetNextItemWidth(480);
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
@@ -179,7 +209,9 @@ void Workbench::DrawPopups() {
         ImGui::SameLine();
         if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
         if (ok) {
-            const std::string refused = png ? RequestPngExport(m_path_input) : ExportRunResults(m_path_input);
+            const std::string refused =
+                png ? RequestPngExport(m_path_input, m_png_at_size ? std::optional<render::Size>(m_png_size) : std::nullopt)
+                    : ExportRunResults(m_path_input);
             if (refused.empty()) ImGui::CloseCurrentPopup();
             else SetError(refused);  // the dialog stays open with the name to correct
         }

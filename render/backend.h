@@ -69,6 +69,12 @@ public:
     // Compiles the renderer's shaders and makes its font texture now rather than in
     // the first frame (on the thread that makes the host, while data loads).
     virtual void PrepareDeviceObjects() {}
+    // Frames at another size than the backend's (Export view as PNG at a chosen size):
+    // from BeginTarget, with another ImGui context current (one that shares the font
+    // atlas), NewFrame and RenderDrawData draw into an offscreen framebuffer of `size`;
+    // EndTarget, with that context still current, reads the frame back and undoes it.
+    virtual bool BeginTarget(Size size, std::string* error) = 0;
+    virtual Image EndTarget() = 0;
     // Moves the renderer's bindings from the ImGui context `previous` to the current
     // one (a fresh context; the caller destroys `previous` afterwards), keeping the GL
     // context: the next frames come out exactly as from a new backend, without the cost

@@ -54,6 +54,16 @@ bool InitRenderer(GetProcAddressFn get_proc, std::string* error) {
     Load(get_proc, "glPixelStorei", &table.PixelStorei, &missing);
     Load(get_proc, "glGetString", &table.GetString, &missing);
     Load(get_proc, "glGetError", &table.GetError, &missing);
+    Load(get_proc, "glGetIntegerv", &table.GetIntegerv, &missing);
+    Load(get_proc, "glGenFramebuffers", &table.GenFramebuffers, &missing);
+    Load(get_proc, "glDeleteFramebuffers", &table.DeleteFramebuffers, &missing);
+    Load(get_proc, "glBindFramebuffer", &table.BindFramebuffer, &missing);
+    Load(get_proc, "glCheckFramebufferStatus", &table.CheckFramebufferStatus, &missing);
+    Load(get_proc, "glGenRenderbuffers", &table.GenRenderbuffers, &missing);
+    Load(get_proc, "glDeleteRenderbuffers", &table.DeleteRenderbuffers, &missing);
+    Load(get_proc, "glBindRenderbuffer", &table.BindRenderbuffer, &missing);
+    Load(get_proc, "glRenderbufferStorage", &table.RenderbufferStorage, &missing);
+    Load(get_proc, "glFramebufferRenderbuffer", &table.FramebufferRenderbuffer, &missing);
     if (!missing.empty()) {
         *error = "the GL library lacks " + missing;
         return false;
@@ -154,6 +164,68 @@ bool ClaimBackendSlot(std::string* error) {
 
 void ReleaseBackendSlot() {
     g_backend_alive = false;
+}
+
+// ---- frames at another size -----------------------------------------------------------
+
+bool OffscreenTarget::Begin(GetProcAddressFn get_proc, Size size, std::string* error) {
+    if (Active()) {
+        *error = "an export at another size is already being drawn";
+        return false;
+    }
+    GLint largest = 0;
+    g_gl.GetIntegerv(kGlMaxRenderbufferSize, &largest);
+    if (size.width < 1 || size.height < 1 || size.width > largest || size.height > largest) {
+        *error = "the size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                 " is outside what this GL draws offscreen (1.." + std::to_string(largest) + " a side)";
+        return false;
+    }
+    m_atlas_texture = ImGui::GetIO().Fonts->TexID;
+    if (!InitRenderer(get_proc, error)) {
+        ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
+        return false;
+    }
+    g_gl.GenFramebuffers(1, &m_framebuffer);
+    g_gl.GenRenderbuffers(1, &m_renderbuffer);
+    g_gl.BindRenderbuffer(kGlRenderbuffer, m_renderbuffer);
+    g_gl.RenderbufferStorage(kGlRenderbuffer, kGlRgba8, size.width, size.height);
+    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+    g_gl.FramebufferRenderbuffer(kGlFramebuffer, kGlColorAttachment0, kGlRenderbuffer, m_renderbuffer);
+    m_size = size;
+    if (g_gl.CheckFramebufferStatus(kGlFramebuffer) != kGlFramebufferComplete) {
+        *error = "the GL cannot draw a " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                 " frame offscreen (out of memory?)";
+        End();
+        return false;
+    }
+    return true;
+}
+
+void OffscreenTarget::NewFrame() {
+    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
+    io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+}
+
+void OffscreenTarget::Draw(ImDrawData* draw_data) {
+    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+    DrawFrame(draw_data, m_size);
+    g_gl.Finish();
+}
+
+Image OffscreenTarget::End() {
+    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+    g_gl.ReadBuffer(kGlColorAttachment0);
+    Image image = ReadFrame(m_size);
+    g_gl.BindFramebuffer(kGlFramebuffer, 0);
+    g_gl.DeleteFramebuffers(1, &m_framebuffer);
+    g_gl.DeleteRenderbuffers(1, &m_renderbuffer);
+    m_framebuffer = m_renderbuffer = 0;
+    ShutdownRenderer();
+    ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
+    return image;
 }
 
 }  // namespace gpm::render::detail

@@ -32,6 +32,12 @@ inline constexpr GLenum kGlUnsignedByte = 0x1401;
 inline constexpr GLenum kGlVendor = 0x1F00;
 inline constexpr GLenum kGlRenderer = 0x1F01;
 inline constexpr GLenum kGlVersion = 0x1F02;
+inline constexpr GLenum kGlFramebuffer = 0x8D40;
+inline constexpr GLenum kGlRenderbuffer = 0x8D41;
+inline constexpr GLenum kGlRgba8 = 0x8058;
+inline constexpr GLenum kGlColorAttachment0 = 0x8CE0;
+inline constexpr GLenum kGlFramebufferComplete = 0x8CD5;
+inline constexpr GLenum kGlMaxRenderbufferSize = 0x84E8;
 
 struct GlFunctions {
     void (*Viewport)(GLint x, GLint y, GLsizei width, GLsizei height) = nullptr;
@@ -44,6 +50,17 @@ struct GlFunctions {
     void (*PixelStorei)(GLenum pname, GLint param) = nullptr;
     const GLubyte* (*GetString)(GLenum name) = nullptr;
     GLenum (*GetError)() = nullptr;
+    void (*GetIntegerv)(GLenum pname, GLint* data) = nullptr;
+    // Framebuffer objects (core since 3.0): OffscreenTarget.
+    void (*GenFramebuffers)(GLsizei n, unsigned* ids) = nullptr;
+    void (*DeleteFramebuffers)(GLsizei n, const unsigned* ids) = nullptr;
+    void (*BindFramebuffer)(GLenum target, unsigned id) = nullptr;
+    GLenum (*CheckFramebufferStatus)(GLenum target) = nullptr;
+    void (*GenRenderbuffers)(GLsizei n, unsigned* ids) = nullptr;
+    void (*DeleteRenderbuffers)(GLsizei n, const unsigned* ids) = nullptr;
+    void (*BindRenderbuffer)(GLenum target, unsigned id) = nullptr;
+    void (*RenderbufferStorage)(GLenum target, GLenum format, GLsizei width, GLsizei height) = nullptr;
+    void (*FramebufferRenderbuffer)(GLenum target, GLenum attachment, GLenum renderbuffer_target, unsigned id) = nullptr;
 };
 
 // The table our code calls through; filled by InitRenderer.
@@ -71,6 +88,26 @@ Image ImageFromGlRows(const std::uint8_t* rgba, Size framebuffer);
 Image ReadFrame(Size framebuffer);
 // DestroyFontsTexture + CreateFontsTexture.
 void ReloadFonts();
+
+// Frames at another size than the backend's (the window's File > Export view as PNG at
+// a chosen size): drawn by the renderer of the ImGui context current at Begin (a
+// context of its own that shares the window's font atlas) into a framebuffer of its
+// own. End reads the frame back, removes that renderer and gives the atlas its
+// texture back, so that the window draws on as before.
+class OffscreenTarget {
+public:
+    // With the backend's GL context current.
+    bool Begin(GetProcAddressFn get_proc, Size size, std::string* error);
+    bool Active() const { return m_framebuffer != 0; }
+    void NewFrame();
+    void Draw(ImDrawData* draw_data);
+    Image End();
+
+private:
+    unsigned m_framebuffer = 0, m_renderbuffer = 0;
+    Size m_size;
+    void* m_atlas_texture = nullptr;
+};
 
 // One backend at a time per process: the GL tables above are global.
 bool ClaimBackendSlot(std::string* error);

@@ -49,6 +49,11 @@ public:
     const char* Name() const override { return "glfw"; }
 
     bool NewFrame() override {
+        if (m_target.Active()) {
+            glfwMakeContextCurrent(m_window);
+            m_target.NewFrame();
+            return true;
+        }
         glfwPollEvents();
         if (glfwWindowShouldClose(m_window)) return false;
         glfwMakeContextCurrent(m_window);
@@ -60,7 +65,18 @@ public:
 
     void RenderDrawData(ImDrawData* draw_data) override {
         glfwMakeContextCurrent(m_window);
+        if (m_target.Active()) return m_target.Draw(draw_data);
         detail::DrawFrame(draw_data, FramebufferSize());
+    }
+
+    bool BeginTarget(Size size, std::string* error) override {
+        glfwMakeContextCurrent(m_window);
+        return m_target.Begin(glfwGetProcAddress, size, error);
+    }
+
+    Image EndTarget() override {
+        glfwMakeContextCurrent(m_window);
+        return m_target.End();
     }
 
     Image Capture() override {
@@ -127,6 +143,7 @@ private:
     bool m_platform_ready = false;
     bool m_frame_started = false;
     std::string m_description;
+    detail::OffscreenTarget m_target;
 };
 
 bool DisplayVariableSet() {

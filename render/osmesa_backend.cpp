@@ -97,6 +97,10 @@ public:
 
     bool NewFrame() override {
         MakeCurrent();
+        if (m_target.Active()) {
+            m_target.NewFrame();
+            return true;
+        }
         ImGuiIO& io = ImGui::GetIO();
         io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
         io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
@@ -107,8 +111,19 @@ public:
 
     void RenderDrawData(ImDrawData* draw_data) override {
         MakeCurrent();
+        if (m_target.Active()) return m_target.Draw(draw_data);
         DrawFrame(draw_data, m_size);
         g_gl.Finish();
+    }
+
+    bool BeginTarget(Size size, std::string* error) override {
+        MakeCurrent();
+        return m_target.Begin(m_api->GetProcAddress, size, error);
+    }
+
+    Image EndTarget() override {
+        MakeCurrent();
+        return m_target.End();
     }
 
     Image Capture() override {
@@ -201,6 +216,7 @@ private:
     bool m_renderer_ready = false;
     bool m_frame_started = false;
     std::string m_description;
+    OffscreenTarget m_target;
 };
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "app/scene.h"
+#include "app/snapshot.h"
+#include "app/sources/arc_source.h"
 #include "app/sources/tokenizer_source.h"
 #include "app/ui/keys.h"
 #include "app/store/experiment_store.h"
@@ -343,6 +345,85 @@ TEST_CASE("File > Export view as PNG writes the window as drawn, and never repla
 
     CHECK(ui.wb->RequestPngExport(path).find("exists") != std::string::npos);
     CHECK(ui.wb->RequestPngExport(dir + "/arc.jpg").find("must end in .png") != std::string::npos);
+}
+
+TEST_CASE("File > Export view as PNG at another size draws the view anew at that size; the window is left as it was") {
+    FreshStore("ui-export-png-size");
+    const std::string dir = std::string(GPM_BINARY_DIR) + "/ui-export-size";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/arc-640.png";
+    gpm::render::Image written, window_before, window_after;
+    {
+        UiDriver ui;
+        ui.Frame();
+        window_before = ui.host->Capture();
+        // Before: the dialog only offered the window's size.
+        REQUIRE(ui.wb->RequestPngExport(path, gpm::render::Size{640, 400}).empty());
+        ui.Frame();
+        ui.Frame();
+        REQUIRE(std::filesystem::exists(path));
+        CHECK(ui.wb->Status() == "exported ARC grids to " + path);
+        std::string error;
+        REQUIRE_MESSAGE(gpm::render::ReadPng(path, &written, &error), error);
+        CHECK(written.width == 640);
+        CHECK(written.height == 400);
+        ui.Frame();
+        window_after = ui.host->Capture();  // the window's own context, fonts and texture as before
+        CHECK(ui.wb->RequestPngExport(dir + "/tiny.png", gpm::render::Size{10, 400}).find("64..8192") !=
+              std::string::npos);
+    }
+    int window_changed = 0;
+    for (int y = 0; y < window_before.height - 30; ++y)  // the status line says the export is done
+        for (size_t x = 0; x < static_cast<size_t>(window_before.width) * 4; ++x) {
+            const size_t i = static_cast<size_t>(y) * window_before.width * 4 + x;
+            window_changed += window_before.rgba[i] != window_after.rgba[i];
+        }
+    CHECK(window_changed == 0);
+    // What a new host of that size draws of the same state (gpm snapshot --size 640x400).
+    gpm::AppState state;
+    state.window_width = 640;
+    state.window_height = 400;
+    gpm::OffscreenRenderer renderer;
+    const gpm::render::Image fresh = renderer.Render(
+        state, std::make_shared<const gpm::ArcSource>(gpm::LoadArcSource(gpm::testing::DemoDir(), "", "all")), {});
+    REQUIRE(fresh.width == 640);
+    int differing = 0;
+    for (size_t i = 0; i < fresh.rgba.size(); ++i) differing += std::abs(int(fresh.rgba[i]) - int(written.rgba[i])) > 2;
+    CHECK(differing == 0);
+}
+
+TEST_CASE("the Export view as PNG dialog: drawn anew at the size typed") {
+    FreshStore("ui-export-png-dialog");
+    const std::string dir = std::string(GPM_BINARY_DIR) + "/ui-export-dialog";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    UiDriver ui;
+    ui.wb->OpenPngExportDialog();
+    ui.Frame();
+    ui.Frame();
+    ui.Click("export/other_size");
+    ui.Click("export/width");
+    ui.Key('A', /*ctrl=*/true);  // select the digits, then type over them
+    ui.IO().AddInputCharactersUTF8("900");
+    ui.Frame();
+    ui.Click("export/height");
+    ui.Key('A', /*ctrl=*/true);
+    ui.IO().AddInputCharactersUTF8("600");
+    ui.Frame();
+    ui.Click("export/path");
+    ui.Key('A', /*ctrl=*/true);
+    ui.IO().AddInputCharactersUTF8((dir + "/dialog.png").c_str());
+    ui.Frame();
+    ui.Click("export/ok");
+    ui.Frame();
+    ui.Frame();
+    INFO(ui.wb->Error());
+    gpm::render::Image written;
+    std::string error;
+    REQUIRE_MESSAGE(gpm::render::ReadPng(dir + "/dialog.png", &written, &error), error);
+    CHECK(written.width == 900);
+    CHECK(written.height == 600);
 }
 
 TEST_CASE("File > Export run results writes the shown run's results, as gpm runs export does") {

@@ -45,3 +45,34 @@ TEST_CASE("window smoke: a scene in the GLFW window matches its offscreen render
         FAIL_CHECK("the window and offscreen frames differ; both and a diff are in " << dir);
     }
 }
+
+TEST_CASE("window export at another size: drawn offscreen in the window's GL context as a snapshot draws it") {
+    if (!gpm::render::WindowSystemAvailable())
+        return gpm::test::Skip("a display", "the `window` test runs this under xvfb-run -a");
+    gpm::AppState state = gpm::LoadSceneFile(std::string(GPM_SOURCE_DIR) + "/assets/scenes/arc_prediction_diff.json");
+    gpm::AppState small = state;
+    small.window_width = 640;
+    small.window_height = 400;
+    const gpm::render::Image offscreen = gpm::RenderSceneOffscreen(small, gpm::testing::DemoDir(), 3);
+
+    std::string error;
+    auto host = gpm::UiHost::CreateWindow({state.window_width, state.window_height}, &error);
+    REQUIRE_MESSAGE(host, error);
+    gpm::Workbench wb(state, gpm::RegisteredViews(gpm::LoadArcSource(gpm::testing::DemoDir(), "", "all")));
+    gpm::render::Image before, after;
+    for (int i = 0; i < 5; ++i) {
+        REQUIRE(host->Frame(wb));
+        before = host->Capture();
+        host->Present();
+        host->IO().DeltaTime = 1.0f / 60.0f;
+    }
+    const gpm::render::Image exported = host->CaptureAt(wb, {640, 400}, 3, &error);
+    REQUIRE_MESSAGE(error.empty(), error);
+    REQUIRE(exported.width == 640);
+    REQUIRE(exported.height == 400);
+    CHECK(gpm::testing::WithinGoldenTolerance(gpm::testing::CompareImages(exported, offscreen)));
+    host->IO().DeltaTime = 1.0f / 60.0f;
+    REQUIRE(host->Frame(wb));
+    after = host->Capture();  // the window draws on as before: its fonts, texture and layout
+    CHECK(gpm::testing::WithinGoldenTolerance(gpm::testing::CompareImages(after, before)));
+}
