@@ -88,6 +88,8 @@ public:
 
 // The ImGui context must exist before either is created; the backend installs the
 // ImGui platform/renderer bindings on it and removes them when destroyed.
+// Offscreen: OSMesa, or EGL surfaceless when GPM_OFFSCREEN=egl or libOSMesa cannot be
+// opened (Mesa 25.1 removed it). Goldens are OSMesa's: EGL differs by ±1 in a few pixels.
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error);
 std::unique_ptr<Backend> CreateWindowBackend(Size size, const std::string& title, std::string* error);
 

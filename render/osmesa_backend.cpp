@@ -7,10 +7,12 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <vector>
 
+#include "render/egl_backend.h"
 #include "render/gl_functions.h"
 
 namespace gpm::render {
@@ -242,7 +244,22 @@ std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std
 }  // namespace detail
 
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
-    return detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
+    std::string scratch;
+    if (!error) error = &scratch;
+    const char* chosen = std::getenv("GPM_OFFSCREEN");
+    const std::string wanted = chosen ? chosen : "";
+    if (wanted == "egl") return detail::CreateEglBackend(size, detail::kEglLibrary, error);
+    if (!wanted.empty() && wanted != "osmesa") {
+        *error = "GPM_OFFSCREEN=" + wanted + ": expected osmesa or egl";
+        return nullptr;
+    }
+    auto backend = detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
+    if (backend || !wanted.empty() || error->find("cannot open") == std::string::npos) return backend;
+    // No OSMesa (Mesa 25.1 and later): EGL surfaceless draws the same frames.
+    std::string egl_error;
+    backend = detail::CreateEglBackend(size, detail::kEglLibrary, &egl_error);
+    if (!backend) *error += "; and " + egl_error;
+    return backend;
 }
 
 }  // namespace gpm::render

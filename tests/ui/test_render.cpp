@@ -5,12 +5,14 @@
 #include <imgui.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
 #include "render/backend.h"
 #include "render/fonts.h"
+#include "render/egl_backend.h"
 #include "render/osmesa_backend.h"
 #include "render/png.h"
 #include "tests/skip.h"
@@ -185,6 +187,44 @@ TEST_CASE("offscreen backend: errors say what is wrong") {
     // A failed attempt leaves nothing behind.
     auto backend = render::CreateOffscreenBackend({32, 32}, &error);
     CHECK_MESSAGE(backend, error);
+}
+
+TEST_CASE("EGL surfaceless backend: the test frame, as OSMesa draws it within a level or two") {
+    ImGuiScope imgui;
+    std::string error;
+    render::Image osmesa;
+    {
+        auto backend = render::CreateOffscreenBackend({320, 200}, &error);
+        REQUIRE_MESSAGE(backend, error);
+        RenderTestFrame(*backend);
+        osmesa = RenderTestFrame(*backend);
+    }
+    auto egl = render::detail::CreateEglBackend({320, 200}, render::detail::kEglLibrary, &error);
+    REQUIRE_MESSAGE(egl, error);
+    CHECK(std::string(egl->Name()) == "egl");
+    MESSAGE("EGL context: ", egl->ContextDescription());
+    RenderTestFrame(*egl);
+    const render::Image image = RenderTestFrame(*egl);
+    CheckTestFrame(image);
+    REQUIRE(image.rgba.size() == osmesa.rgba.size());
+    int far = 0;
+    for (size_t i = 0; i < image.rgba.size(); ++i) far += std::abs(int(image.rgba[i]) - int(osmesa.rgba[i])) > 2;
+    CHECK(far == 0);
+}
+
+TEST_CASE("EGL and GPM_OFFSCREEN: errors say what is wrong") {
+    ImGuiScope imgui;
+    std::string error;
+    CHECK(render::detail::CreateEglBackend({64, 64}, "libEGL-not-here.so.1", &error) == nullptr);
+    CHECK(error.find("libegl1") != std::string::npos);
+    setenv("GPM_OFFSCREEN", "vulkan", 1);
+    CHECK(render::CreateOffscreenBackend({64, 64}, &error) == nullptr);
+    CHECK(error == "GPM_OFFSCREEN=vulkan: expected osmesa or egl");
+    setenv("GPM_OFFSCREEN", "egl", 1);
+    auto egl = render::CreateOffscreenBackend({64, 64}, &error);
+    unsetenv("GPM_OFFSCREEN");
+    REQUIRE_MESSAGE(egl, error);
+    CHECK(std::string(egl->Name()) == "egl");
 }
 
 TEST_CASE("PNG: write and read back, fast and smallest") {
