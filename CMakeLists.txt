@@ -160,9 +160,12 @@ if(GPM_UI_TEST_SOURCES)
   target_compile_definitions(gpm_ui_tests PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GPM_BINARY_DIR="${CMAKE_BINARY_DIR}" GPM_EXE="$<TARGET_FILE:gpm>")
   add_test(NAME ui COMMAND gpm_ui_tests --test-case-exclude=window*)
-  # The real window, on a virtual X server.
+  # The real window, on a virtual X server. -noreset: an X server resets when its last
+  # client leaves, and a window opened during the reset fails ("Failed to open display"),
+  # which a test that closes one window and opens another met on a busy machine.
   find_program(XVFB_RUN xvfb-run REQUIRED)
-  add_test(NAME window COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:gpm_ui_tests> --test-case=window*)
+  add_test(NAME window COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:gpm_ui_tests>
+    --test-case=window*)
   # Sweeps from the window store their runs here, never in the user's store.
   # The ui test runs without a display, whatever the machine has, so that its
   # offscreen and "no display" cases are the same everywhere.

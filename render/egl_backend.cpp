@@ -29,7 +29,6 @@ using EglInt = int;
 constexpr EglInt kEglNone = 0x3038;
 constexpr EglInt kEglRenderableType = 0x3040;
 constexpr EglInt kEglOpenGlBit = 0x0008;
-constexpr EglInt kEglRedSize = 0x3024, kEglGreenSize = 0x3023, kEglBlueSize = 0x3022, kEglAlphaSize = 0x3021;
 constexpr EglInt kEglOpenGlApi = 0x30A2;
 constexpr EglInt kEglContextMajorVersion = 0x3098, kEglContextMinorVersion = 0x30FB;
 constexpr EglInt kEglContextOpenGlProfileMask = 0x30FD, kEglContextOpenGlCoreProfileBit = 0x0001;
@@ -39,7 +38,6 @@ struct EglApi {
     GlProc (*GetProcAddress)(const char* name) = nullptr;
     EglDisplay (*GetPlatformDisplay)(unsigned platform, void* native, const std::intptr_t* attributes) = nullptr;
     unsigned (*Initialize)(EglDisplay display, EglInt* major, EglInt* minor) = nullptr;
-    unsigned (*Terminate)(EglDisplay display) = nullptr;
     unsigned (*BindApi)(unsigned api) = nullptr;
     unsigned (*ChooseConfig)(EglDisplay display, const EglInt* attributes, EglConfig* configs, EglInt size,
                              EglInt* count) = nullptr;
@@ -48,12 +46,6 @@ struct EglApi {
     unsigned (*MakeCurrent)(EglDisplay display, EglSurface draw, EglSurface read, EglContext context) = nullptr;
     EglInt (*GetError)() = nullptr;
 };
-
-template <typename Fn>
-bool Symbol(void* library, const char* name, Fn* slot) {
-    *slot = reinterpret_cast<Fn>(dlsym(library, name));
-    return *slot != nullptr;
-}
 
 // Never unloaded, as OSMesa: Mesa's threads do not survive dlclose.
 const EglApi* OpenEgl(const char* library, std::string* error) {
@@ -69,14 +61,15 @@ const EglApi* OpenEgl(const char* library, std::string* error) {
         return nullptr;
     }
     EglApi loaded;
-    const bool complete =
-        Symbol(handle, "eglGetProcAddress", &loaded.GetProcAddress) &&
-        Symbol(handle, "eglGetPlatformDisplay", &loaded.GetPlatformDisplay) &&
-        Symbol(handle, "eglInitialize", &loaded.Initialize) && Symbol(handle, "eglTerminate", &loaded.Terminate) &&
-        Symbol(handle, "eglBindAPI", &loaded.BindApi) && Symbol(handle, "eglChooseConfig", &loaded.ChooseConfig) &&
-        Symbol(handle, "eglCreateContext", &loaded.CreateContext) &&
-        Symbol(handle, "eglDestroyContext", &loaded.DestroyContext) &&
-        Symbol(handle, "eglMakeCurrent", &loaded.MakeCurrent) && Symbol(handle, "eglGetError", &loaded.GetError);
+    const bool complete = LibrarySymbol(handle, "eglGetProcAddress", &loaded.GetProcAddress) &&
+                          LibrarySymbol(handle, "eglGetPlatformDisplay", &loaded.GetPlatformDisplay) &&
+                          LibrarySymbol(handle, "eglInitialize", &loaded.Initialize) &&
+                          LibrarySymbol(handle, "eglBindAPI", &loaded.BindApi) &&
+                          LibrarySymbol(handle, "eglChooseConfig", &loaded.ChooseConfig) &&
+                          LibrarySymbol(handle, "eglCreateContext", &loaded.CreateContext) &&
+                          LibrarySymbol(handle, "eglDestroyContext", &loaded.DestroyContext) &&
+                          LibrarySymbol(handle, "eglMakeCurrent", &loaded.MakeCurrent) &&
+                          LibrarySymbol(handle, "eglGetError", &loaded.GetError);
     if (!complete) {
         *error = std::string(library) + " lacks EGL 1.5 (eglGetPlatformDisplay and friends)";
         dlclose(handle);
@@ -97,7 +90,7 @@ public:
         if (m_renderer_ready) {
             MakeCurrent();
             if (m_target.Active()) m_target.End();
-            DeleteFramebuffer();
+            m_frame.Delete();
             ShutdownRenderer();
         }
         if (m_context) {
@@ -122,7 +115,7 @@ public:
             m_target.NewFrame();
             return true;
         }
-        g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+        m_frame.Bind();
         ImGuiIO& io = ImGui::GetIO();
         io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
         io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
@@ -134,16 +127,14 @@ public:
     void RenderDrawData(ImDrawData* draw_data) override {
         MakeCurrent();
         if (m_target.Active()) return m_target.Draw(draw_data);
-        g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+        m_frame.Bind();
         DrawFrame(draw_data, m_size);
         g_gl.Finish();
     }
 
     Image Capture() override {
         MakeCurrent();
-        g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
-        g_gl.ReadBuffer(kGlColorAttachment0);
-        return ReadFrame(m_size);
+        return m_frame.Read();
     }
 
     void Present() override {}
@@ -228,15 +219,8 @@ private:
         }
         m_renderer_ready = true;
         // Surfaceless: the frame's own colour buffer.
-        g_gl.GenFramebuffers(1, &m_framebuffer);
-        g_gl.GenRenderbuffers(1, &m_renderbuffer);
-        g_gl.BindRenderbuffer(kGlRenderbuffer, m_renderbuffer);
-        g_gl.RenderbufferStorage(kGlRenderbuffer, kGlRgba8, m_size.width, m_size.height);
-        g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
-        g_gl.FramebufferRenderbuffer(kGlFramebuffer, kGlColorAttachment0, kGlRenderbuffer, m_renderbuffer);
-        if (g_gl.CheckFramebufferStatus(kGlFramebuffer) != kGlFramebufferComplete) {
-            *error = "EGL: cannot draw a " + std::to_string(m_size.width) + "x" + std::to_string(m_size.height) +
-                     " frame (out of memory?)";
+        if (!m_frame.Create(m_size, error)) {
+            *error = "EGL: " + *error;
             return false;
         }
         m_description = DescribeContext() + " (EGL surfaceless)";
@@ -245,17 +229,11 @@ private:
 
     bool MakeCurrent() { return m_api->MakeCurrent(m_display, nullptr, nullptr, m_context) != 0; }
 
-    void DeleteFramebuffer() {
-        if (m_framebuffer) g_gl.DeleteFramebuffers(1, &m_framebuffer);
-        if (m_renderbuffer) g_gl.DeleteRenderbuffers(1, &m_renderbuffer);
-        m_framebuffer = m_renderbuffer = 0;
-    }
-
     const EglApi* m_api;
     Size m_size;
     EglDisplay m_display = nullptr;
     EglContext m_context = nullptr;
-    unsigned m_framebuffer = 0, m_renderbuffer = 0;
+    Framebuffer m_frame;
     bool m_renderer_ready = false;
     bool m_frame_started = false;
     std::string m_description;
@@ -267,15 +245,7 @@ private:
 std::unique_ptr<Backend> CreateEglBackend(Size size, const char* library, std::string* error) {
     std::string scratch;
     if (!error) error = &scratch;
-    if (size.width <= 0 || size.height <= 0 || size.width > 16384 || size.height > 16384) {
-        *error = "offscreen size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                 " is outside 1..16384";
-        return nullptr;
-    }
-    if (!ImGui::GetCurrentContext()) {
-        *error = "create the ImGui context before the render backend";
-        return nullptr;
-    }
+    if (!CanCreateOffscreen(size, error)) return nullptr;
     const EglApi* api = OpenEgl(library, error);
     if (!api) return nullptr;
     if (!ClaimBackendSlot(error)) return nullptr;

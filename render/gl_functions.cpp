@@ -166,23 +166,14 @@ void ReleaseBackendSlot() {
     g_backend_alive = false;
 }
 
-// ---- frames at another size -----------------------------------------------------------
+// ---- our own framebuffers ---------------------------------------------------------------
 
-bool OffscreenTarget::Begin(GetProcAddressFn get_proc, Size size, std::string* error) {
-    if (Active()) {
-        *error = "an export at another size is already being drawn";
-        return false;
-    }
+bool Framebuffer::Create(Size size, std::string* error) {
     GLint largest = 0;
     g_gl.GetIntegerv(kGlMaxRenderbufferSize, &largest);
     if (size.width < 1 || size.height < 1 || size.width > largest || size.height > largest) {
         *error = "the size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                  " is outside what this GL draws offscreen (1.." + std::to_string(largest) + " a side)";
-        return false;
-    }
-    m_atlas_texture = ImGui::GetIO().Fonts->TexID;
-    if (!InitRenderer(get_proc, error)) {
-        ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
         return false;
     }
     g_gl.GenFramebuffers(1, &m_framebuffer);
@@ -195,37 +186,82 @@ bool OffscreenTarget::Begin(GetProcAddressFn get_proc, Size size, std::string* e
     if (g_gl.CheckFramebufferStatus(kGlFramebuffer) != kGlFramebufferComplete) {
         *error = "the GL cannot draw a " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                  " frame offscreen (out of memory?)";
-        End();
+        Delete();
+        return false;
+    }
+    return true;
+}
+
+void Framebuffer::Bind() const { g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer); }
+
+Image Framebuffer::Read() const {
+    Bind();
+    g_gl.ReadBuffer(kGlColorAttachment0);
+    return ReadFrame(m_size);
+}
+
+void Framebuffer::Delete() {
+    g_gl.BindFramebuffer(kGlFramebuffer, 0);
+    if (m_framebuffer) g_gl.DeleteFramebuffers(1, &m_framebuffer);
+    if (m_renderbuffer) g_gl.DeleteRenderbuffers(1, &m_renderbuffer);
+    m_framebuffer = m_renderbuffer = 0;
+}
+
+// ---- frames at another size -----------------------------------------------------------
+
+bool OffscreenTarget::Begin(GetProcAddressFn get_proc, Size size, std::string* error) {
+    if (Active()) {
+        *error = "an export at another size is already being drawn";
+        return false;
+    }
+    m_atlas_texture = ImGui::GetIO().Fonts->TexID;
+    if (!InitRenderer(get_proc, error)) {
+        ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
+        return false;
+    }
+    if (!m_frame.Create(size, error)) {
+        ShutdownRenderer();
+        ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
         return false;
     }
     return true;
 }
 
 void OffscreenTarget::NewFrame() {
-    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
+    m_frame.Bind();
     ImGui_ImplOpenGL3_NewFrame();
     ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
+    io.DisplaySize = ImVec2(static_cast<float>(m_frame.FrameSize().width), static_cast<float>(m_frame.FrameSize().height));
     io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
 }
 
 void OffscreenTarget::Draw(ImDrawData* draw_data) {
-    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
-    DrawFrame(draw_data, m_size);
+    m_frame.Bind();
+    DrawFrame(draw_data, m_frame.FrameSize());
     g_gl.Finish();
 }
 
 Image OffscreenTarget::End() {
-    g_gl.BindFramebuffer(kGlFramebuffer, m_framebuffer);
-    g_gl.ReadBuffer(kGlColorAttachment0);
-    Image image = ReadFrame(m_size);
-    g_gl.BindFramebuffer(kGlFramebuffer, 0);
-    g_gl.DeleteFramebuffers(1, &m_framebuffer);
-    g_gl.DeleteRenderbuffers(1, &m_renderbuffer);
-    m_framebuffer = m_renderbuffer = 0;
+    Image image = m_frame.Read();
+    m_frame.Delete();
     ShutdownRenderer();
     ImGui::GetIO().Fonts->SetTexID(m_atlas_texture);
     return image;
+}
+
+// ---- checks both offscreen backends make ------------------------------------------------
+
+bool CanCreateOffscreen(Size size, std::string* error) {
+    if (size.width <= 0 || size.height <= 0 || size.width > kMaxOffscreenSide || size.height > kMaxOffscreenSide) {
+        *error = "offscreen size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                 " is outside 1.." + std::to_string(kMaxOffscreenSide);
+        return false;
+    }
+    if (!ImGui::GetCurrentContext()) {
+        *error = "create the ImGui context before the render backend";
+        return false;
+    }
+    return true;
 }
 
 }  // namespace gpm::render::detail

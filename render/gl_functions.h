@@ -94,23 +94,56 @@ void ReloadFonts();
 // context of its own that shares the window's font atlas) into a framebuffer of its
 // own. End reads the frame back, removes that renderer and gives the atlas its
 // texture back, so that the window draws on as before.
+// A colour buffer of our own (RGBA8) to draw into, with a context current: the EGL
+// backend's frames (it has no window surface) and OffscreenTarget's.
+class Framebuffer {
+public:
+    // Fails (with *error) for a size the GL cannot draw.
+    bool Create(Size size, std::string* error);
+    bool Exists() const { return m_framebuffer != 0; }
+    Size FrameSize() const { return m_size; }
+    void Bind() const;
+    Image Read() const;  // binds it, reads it back
+    void Delete();       // and binds the default framebuffer again
+
+private:
+    unsigned m_framebuffer = 0, m_renderbuffer = 0;
+    Size m_size;
+};
+
 class OffscreenTarget {
 public:
     // With the backend's GL context current.
     bool Begin(GetProcAddressFn get_proc, Size size, std::string* error);
-    bool Active() const { return m_framebuffer != 0; }
+    bool Active() const { return m_frame.Exists(); }
     void NewFrame();
     void Draw(ImDrawData* draw_data);
     Image End();
 
 private:
-    unsigned m_framebuffer = 0, m_renderbuffer = 0;
-    Size m_size;
+    Framebuffer m_frame;
     void* m_atlas_texture = nullptr;
 };
+
+// What both offscreen backends check before making a context: the size (1..16384 a
+// side) and an ImGui context to bind to.
+inline constexpr int kMaxOffscreenSide = 16384;
+bool CanCreateOffscreen(Size size, std::string* error);
+
+// dlsym into a typed slot; false when the library lacks the symbol.
+template <typename Fn>
+bool LibrarySymbol(void* library, const char* name, Fn* slot);
 
 // One backend at a time per process: the GL tables above are global.
 bool ClaimBackendSlot(std::string* error);
 void ReleaseBackendSlot();
 
 }  // namespace gpm::render::detail
+
+#include <dlfcn.h>
+
+template <typename Fn>
+bool gpm::render::detail::LibrarySymbol(void* library, const char* name, Fn* slot) {
+    *slot = reinterpret_cast<Fn>(dlsym(library, name));
+    return *slot != nullptr;
+}

@@ -29,7 +29,6 @@ constexpr int kOsMesaCoreProfile = 0x34;
 constexpr int kOsMesaContextMajorVersion = 0x36;
 constexpr int kOsMesaContextMinorVersion = 0x37;
 constexpr int kOsMesaRgba = 0x1908;  // GL_RGBA
-constexpr int kOsMesaMaxSize = 16384;
 
 using OsMesaContext = struct osmesa_context*;
 
@@ -40,12 +39,6 @@ struct OsMesaApi {
     GlProc (*GetProcAddress)(const char* name) = nullptr;
     void (*DestroyContext)(OsMesaContext context) = nullptr;
 };
-
-template <typename Fn>
-bool Symbol(void* library, const char* name, Fn* slot) {
-    *slot = reinterpret_cast<Fn>(dlsym(library, name));
-    return *slot != nullptr;
-}
 
 // Mesa is never unloaded: LLVM and Mesa's own threads do not survive dlclose, so a
 // library once opened stays for the life of the process.
@@ -63,10 +56,10 @@ const OsMesaApi* OpenOsMesa(const char* library, std::string* error) {
         return nullptr;
     }
     OsMesaApi api;
-    const bool complete = Symbol(handle, "OSMesaCreateContextAttribs", &api.CreateContextAttribs) &&
-                          Symbol(handle, "OSMesaMakeCurrent", &api.MakeCurrent) &&
-                          Symbol(handle, "OSMesaGetProcAddress", &api.GetProcAddress) &&
-                          Symbol(handle, "OSMesaDestroyContext", &api.DestroyContext);
+    const bool complete = LibrarySymbol(handle, "OSMesaCreateContextAttribs", &api.CreateContextAttribs) &&
+                          LibrarySymbol(handle, "OSMesaMakeCurrent", &api.MakeCurrent) &&
+                          LibrarySymbol(handle, "OSMesaGetProcAddress", &api.GetProcAddress) &&
+                          LibrarySymbol(handle, "OSMesaDestroyContext", &api.DestroyContext);
     if (!complete) {
         *error = std::string(library) +
                  " lacks OSMesaCreateContextAttribs and friends (Mesa older than 11.2?); install the Debian "
@@ -226,15 +219,7 @@ private:
 std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std::string* error) {
     std::string scratch;
     if (!error) error = &scratch;
-    if (size.width <= 0 || size.height <= 0 || size.width > kOsMesaMaxSize || size.height > kOsMesaMaxSize) {
-        *error = "offscreen size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                 " is outside 1..16384";
-        return nullptr;
-    }
-    if (!ImGui::GetCurrentContext()) {
-        *error = "create the ImGui context before the render backend";
-        return nullptr;
-    }
+    if (!CanCreateOffscreen(size, error)) return nullptr;
     const OsMesaApi* api = OpenOsMesa(library, error);
     if (!api) return nullptr;
     if (!ClaimBackendSlot(error)) return nullptr;
