@@ -6,8 +6,6 @@
 #include "render/egl_backend.h"
 
 #include <dlfcn.h>
-#include <imgui.h>
-#include <imgui_impl_opengl3.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <mutex>
 
 #include "render/gl_functions.h"
+#include "render/offscreen_backend.h"
 
 namespace gpm::render::detail {
 namespace {
@@ -84,15 +83,11 @@ std::string EglError(const EglApi& api, const std::string& what) {
     return "EGL: " + what + " (error " + code + ")";
 }
 
-class EglBackend final : public Backend {
+class EglBackend final : public OffscreenBackend {
 public:
     ~EglBackend() override {
-        if (m_renderer_ready) {
-            MakeCurrent();
-            if (m_target.Active()) m_target.End();
-            m_frame.Delete();
-            ShutdownRenderer();
-        }
+        if (m_frame.Exists() && MakeCurrent()) m_frame.Delete();
+        ShutdownRendering();
         if (m_context) {
             m_api->MakeCurrent(m_display, nullptr, nullptr, nullptr);
             m_api->DestroyContext(m_display, m_context);
@@ -109,80 +104,15 @@ public:
 
     const char* Name() const override { return "egl"; }
 
-    bool NewFrame() override {
-        MakeCurrent();
-        if (m_target.Active()) {
-            m_target.NewFrame();
-            return true;
-        }
-        m_frame.Bind();
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
-        io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
-        ImGui_ImplOpenGL3_NewFrame();
-        m_frame_started = true;
-        return true;
-    }
-
-    void RenderDrawData(ImDrawData* draw_data) override {
-        MakeCurrent();
-        if (m_target.Active()) return m_target.Draw(draw_data);
-        m_frame.Bind();
-        DrawFrame(draw_data, m_size);
-        g_gl.Finish();
-    }
-
     Image Capture() override {
         MakeCurrent();
         return m_frame.Read();
     }
 
-    void Present() override {}
-
-    void ReloadFontTexture() override {
-        if (!m_frame_started) return;  // the first frame makes it with the device objects
-        MakeCurrent();
-        ReloadFonts();
-    }
-
-    bool Rebind(ImGuiContext* previous, std::string* error) override {
-        ImGuiContext* fresh = ImGui::GetCurrentContext();
-        MakeCurrent();
-        if (m_renderer_ready) {
-            ImGui::SetCurrentContext(previous);
-            ShutdownRenderer();
-            ImGui::SetCurrentContext(fresh);
-            m_renderer_ready = false;
-        }
-        m_frame_started = false;
-        if (!InitRenderer(m_api->GetProcAddress, error)) {
-            *error = "EGL: " + *error;
-            return false;
-        }
-        m_renderer_ready = true;
-        return true;
-    }
-
-    Size FramebufferSize() const override { return m_size; }
-    bool IsWindow() const override { return false; }
-    std::string ContextDescription() const override { return m_description; }
     void ReleaseThread() override { m_api->MakeCurrent(m_display, nullptr, nullptr, nullptr); }
-    void PrepareDeviceObjects() override {
-        MakeCurrent();
-        ImGui_ImplOpenGL3_CreateDeviceObjects();
-        m_frame_started = true;
-    }
-    bool BeginTarget(Size size, std::string* error) override {
-        MakeCurrent();
-        return m_target.Begin(m_api->GetProcAddress, size, error);
-    }
-    Image EndTarget() override {
-        MakeCurrent();
-        return m_target.End();
-    }
 
 private:
-    EglBackend(const EglApi* api, Size size) : m_api(api), m_size(size) {}
+    EglBackend(const EglApi* api, Size size) : OffscreenBackend(size, "EGL"), m_api(api) {}
 
     bool Init(std::string* error) {
         m_display = m_api->GetPlatformDisplay(kEglPlatformSurfacelessMesa, nullptr, nullptr);
@@ -213,31 +143,22 @@ private:
             *error = EglError(*m_api, "could not make its context current without a surface");
             return false;
         }
-        if (!InitRenderer(m_api->GetProcAddress, error)) {
-            *error = "EGL: " + *error;
-            return false;
-        }
-        m_renderer_ready = true;
+        if (!StartRenderer(m_api->GetProcAddress, error, " (EGL surfaceless)")) return false;
         // Surfaceless: the frame's own colour buffer.
         if (!m_frame.Create(m_size, error)) {
             *error = "EGL: " + *error;
             return false;
         }
-        m_description = DescribeContext() + " (EGL surfaceless)";
         return true;
     }
 
-    bool MakeCurrent() { return m_api->MakeCurrent(m_display, nullptr, nullptr, m_context) != 0; }
+    bool MakeCurrent() override { return m_api->MakeCurrent(m_display, nullptr, nullptr, m_context) != 0; }
+    void BindFrame() override { m_frame.Bind(); }
 
     const EglApi* m_api;
-    Size m_size;
     EglDisplay m_display = nullptr;
     EglContext m_context = nullptr;
     Framebuffer m_frame;
-    bool m_renderer_ready = false;
-    bool m_frame_started = false;
-    std::string m_description;
-    OffscreenTarget m_target;
 };
 
 }  // namespace

@@ -4,8 +4,6 @@
 #include "render/osmesa_backend.h"
 
 #include <dlfcn.h>
-#include <imgui.h>
-#include <imgui_impl_opengl3.h>
 
 #include <cstdlib>
 #include <map>
@@ -14,6 +12,7 @@
 
 #include "render/egl_backend.h"
 #include "render/gl_functions.h"
+#include "render/offscreen_backend.h"
 
 namespace gpm::render {
 namespace detail {
@@ -70,13 +69,10 @@ const OsMesaApi* OpenOsMesa(const char* library, std::string* error) {
     return &opened.emplace(library, api).first->second;
 }
 
-class OsMesaBackend final : public Backend {
+class OsMesaBackend final : public OffscreenBackend {
 public:
     ~OsMesaBackend() override {
-        if (m_renderer_ready) {
-            MakeCurrent();
-            ShutdownRenderer();
-        }
+        ShutdownRendering();
         if (m_context) m_api->DestroyContext(m_context);
         ReleaseBackendSlot();
     }
@@ -90,85 +86,18 @@ public:
 
     const char* Name() const override { return "osmesa"; }
 
-    bool NewFrame() override {
-        MakeCurrent();
-        if (m_target.Active()) {
-            m_target.NewFrame();
-            return true;
-        }
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(static_cast<float>(m_size.width), static_cast<float>(m_size.height));
-        io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
-        ImGui_ImplOpenGL3_NewFrame();
-        m_frame_started = true;
-        return true;
-    }
-
-    void RenderDrawData(ImDrawData* draw_data) override {
-        MakeCurrent();
-        if (m_target.Active()) return m_target.Draw(draw_data);
-        DrawFrame(draw_data, m_size);
-        g_gl.Finish();
-    }
-
-    bool BeginTarget(Size size, std::string* error) override {
-        MakeCurrent();
-        return m_target.Begin(m_api->GetProcAddress, size, error);
-    }
-
-    Image EndTarget() override {
-        MakeCurrent();
-        return m_target.End();
-    }
-
     Image Capture() override {
         MakeCurrent();
         g_gl.Finish();  // OSMesa draws into m_pixels: done once GL is
         return ImageFromGlRows(m_pixels.data(), m_size);
     }
 
-    void Present() override {}
-
-    void ReloadFontTexture() override {
-        // Before the first frame the renderer has no device objects yet, and creates
-        // the font texture along with them.
-        if (!m_frame_started) return;
-        MakeCurrent();
-        ReloadFonts();
-    }
-
-    bool Rebind(ImGuiContext* previous, std::string* error) override {
-        ImGuiContext* fresh = ImGui::GetCurrentContext();
-        MakeCurrent();
-        if (m_renderer_ready) {
-            ImGui::SetCurrentContext(previous);
-            ShutdownRenderer();
-            ImGui::SetCurrentContext(fresh);
-            m_renderer_ready = false;
-        }
-        m_frame_started = false;  // the font texture comes with the device objects again
-        if (!InitRenderer(m_api->GetProcAddress, error)) {
-            *error = "OSMesa: " + *error;
-            return false;
-        }
-        m_renderer_ready = true;
-        return true;
-    }
-
-    Size FramebufferSize() const override { return m_size; }
-    bool IsWindow() const override { return false; }
-    // Each call above makes the context current first, on whichever thread calls it.
+    // Each call makes the context current first, on whichever thread calls it.
     void ReleaseThread() override { m_api->MakeCurrent(nullptr, nullptr, 0, 0, 0); }
-    void PrepareDeviceObjects() override {
-        MakeCurrent();
-        ImGui_ImplOpenGL3_CreateDeviceObjects();
-        m_frame_started = true;  // a font atlas rebuilt from here on is uploaded again
-    }
-    std::string ContextDescription() const override { return m_description; }
 
 private:
     OsMesaBackend(const OsMesaApi* api, Size size)
-        : m_api(api), m_size(size), m_pixels(static_cast<std::size_t>(size.width) * size.height * 4) {}
+        : OffscreenBackend(size, "OSMesa"), m_api(api), m_pixels(static_cast<std::size_t>(size.width) * size.height * 4) {}
 
     bool Init(std::string* error) {
         // A 3.3 core request, as the window backend makes, so that both run the same
@@ -191,27 +120,16 @@ private:
                      std::to_string(m_size.height) + " buffer";
             return false;
         }
-        if (!InitRenderer(m_api->GetProcAddress, error)) {
-            *error = "OSMesa: " + *error;
-            return false;
-        }
-        m_renderer_ready = true;
-        m_description = DescribeContext();
-        return true;
+        return StartRenderer(m_api->GetProcAddress, error);
     }
 
-    bool MakeCurrent() {
+    bool MakeCurrent() override {
         return m_api->MakeCurrent(m_context, m_pixels.data(), kGlUnsignedByte, m_size.width, m_size.height) != 0;
     }
 
     const OsMesaApi* m_api;
-    Size m_size;
     std::vector<std::uint8_t> m_pixels;
     OsMesaContext m_context = nullptr;
-    bool m_renderer_ready = false;
-    bool m_frame_started = false;
-    std::string m_description;
-    OffscreenTarget m_target;
 };
 
 }  // namespace

@@ -136,12 +136,7 @@ TEST_CASE("window: the PCFG sweep view lists a batch run as one, and its menu im
     // Before: listed as "(cancelled)", with no way to import from the view.
     CHECK(view->Runs()[0].status == gpm::kRunExported);
 
-    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
-    ui.Frame();
-    ui.IO().MouseDown[1] = true;
-    ui.Frame();
-    ui.IO().MouseDown[1] = false;
-    ui.Frame();
+    ui.RightClick("pcfg-sweep/run/0");
     ui.Click("pcfg-sweep/import");
     ui.Frame();
     gpm::BatchImportDialog& dialog = ui.wb->BatchImport();

@@ -309,12 +309,7 @@ TEST_CASE("pcfg sweep: right-click > Delete run... asks first; Delete removes th
     ui.Click("pcfg-sweep/run");
     WaitForSweep(ui, *view);
     REQUIRE(view->Runs().size() == 1);
-    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
-    ui.Frame();
-    ui.IO().MouseDown[1] = true;
-    ui.Frame();
-    ui.IO().MouseDown[1] = false;
-    ui.Frame();
+    ui.RightClick("pcfg-sweep/run/0");
     ui.Click("pcfg-sweep/delete");
     ui.Frame();
     CHECK(view->Runs().size() == 1);  // not before the answer
@@ -354,12 +349,7 @@ TEST_CASE("pcfg sweep: a CLI run with 70 w values shows no table (ImGui holds 64
     CHECK_FALSE(gpm::widgets::FindRecordedItem("pcfg-sweep/table/A"));  // the text instead of a table
 
     const gpm::PcfgSweepParams before = view->Params();
-    ui.IO().MousePos = ui.Where("pcfg-sweep/run/0");
-    ui.Frame();
-    ui.IO().MouseDown[1] = true;
-    ui.Frame();
-    ui.IO().MouseDown[1] = false;
-    ui.Frame();
+    ui.RightClick("pcfg-sweep/run/0");
     ui.Click("pcfg-sweep/use_settings");
     ui.Frame();
     CHECK(ui.wb->Error().find("this run's grid is larger than the inspector edits") == 0);

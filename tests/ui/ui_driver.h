@@ -59,14 +59,16 @@ public:
         return item->Centre();
     }
     // Move over one frame, press on the next, release on the one after.
-    void Click(const std::string& name) {
+    void Click(const std::string& name, int button = 0) {
         IO().MousePos = Where(name);
         Frame();
-        IO().MouseDown[0] = true;
+        IO().MouseDown[button] = true;
         Frame();
-        IO().MouseDown[0] = false;
+        IO().MouseDown[button] = false;
         Frame();
     }
+    // The same with the right button: an item's context menu.
+    void RightClick(const std::string& name) { Click(name, 1); }
     // Clicks the + button of a number field (ui::IntField, recorded as "field/LABEL").
     void Increment(const std::string& label) {
         const widgets::RecordedItem* item = widgets::FindRecordedItem("field/" + label);
