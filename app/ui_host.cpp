@@ -44,13 +44,23 @@ std::unique_ptr<UiHost> UiHost::CreateWindow(render::Size size, std::string* err
     return host;
 }
 
-void UiHost::MakeImGuiContext() {
-    m_context = ImGui::CreateContext();
-    ImGui::SetCurrentContext(m_context);
+namespace {
+
+// A new ImGui context, current, with the workbench's settings and style.
+ImGuiContext* NewWorkbenchContext(ImFontAtlas* shared_fonts = nullptr) {
+    ImGuiContext* context = ImGui::CreateContext(shared_fonts);
+    ImGui::SetCurrentContext(context);
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;  // the GUI installs its own ini; snapshots never read one
     io.ConfigInputTextCursorBlink = false;
     ApplyWorkbenchStyle();
+    return context;
+}
+
+}  // namespace
+
+void UiHost::MakeImGuiContext() {
+    m_context = NewWorkbenchContext();
     m_fonts = std::make_unique<render::FontSet>();
     m_fonts->Require(symbols::kAll);
     m_fonts->RebuildIfNeeded(nullptr);
@@ -129,13 +139,9 @@ render::Image UiHost::CaptureAt(Workbench& workbench, render::Size size, int fra
     ImGui::SetCurrentContext(m_context);
     ImFontAtlas* atlas = ImGui::GetIO().Fonts;
     ImFont* font = ImGui::GetIO().FontDefault;
-    ImGuiContext* own = ImGui::CreateContext(atlas);
-    ImGui::SetCurrentContext(own);
+    ImGuiContext* own = NewWorkbenchContext(atlas);
     ImGuiIO& io = ImGui::GetIO();
     io.FontDefault = font;
-    io.IniFilename = nullptr;
-    io.ConfigInputTextCursorBlink = false;
-    ApplyWorkbenchStyle();
     PrepareOffscreenInput();
     // Its frames lay the window out for their size: the window's own layout comes back.
     AppState& state = workbench.State();

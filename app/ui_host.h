@@ -44,9 +44,9 @@ public:
 
     ImGuiIO& IO();
     render::Backend& Backend() { return *m_backend; }
-    // Made on a thread of its own: that thread lets go of the GL context; the thread
-    // that joins it uses the host from then on.
-    void ReleaseThread() {
+    // Made on a thread of its own: that thread compiles the renderer's device objects
+    // and lets go of the GL context; the thread that joins it uses the host from then on.
+    void HandToAnotherThread() {
         m_backend->PrepareDeviceObjects();
         m_backend->ReleaseThread();
     }

@@ -119,22 +119,16 @@ int RunSnapshot(const SnapshotOptions& o) {
         const render::Size size{state.window_width, state.window_height};
         std::unique_ptr<UiHost> host;
         double host_ms = 0;
-        std::thread make_host([&host, &host_ms, size] {
+        std::jthread make_host([&host, &host_ms, size] {  // joined also when the data throw
             const auto start = std::chrono::steady_clock::now();
             std::string ignored;
             host = UiHost::CreateOffscreen(size, &ignored);
-            if (host) host->ReleaseThread();
+            if (host) host->HandToAnotherThread();
             host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         });
         const auto data_start = std::chrono::steady_clock::now();
-        SnapshotData data;
-        try {
-            // One thread: the other core makes the GL context meanwhile (0.01 s less).
-            data = LoadSnapshotData(o, state, store.get(), run, 1);
-        } catch (...) {
-            make_host.join();
-            throw;
-        }
+        // One thread: the other core makes the GL context meanwhile (0.01 s less).
+        const SnapshotData data = LoadSnapshotData(o, state, store.get(), run, 1);
         const double data_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - data_start).count();
         make_host.join();
         for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());

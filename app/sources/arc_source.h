@@ -23,7 +23,12 @@ struct ArcSource {
 // format. Throws InputError saying what is wrong.
 std::vector<std::string> ArcAlphabetTokens(const std::string& spec, const std::string& format);
 
-// Picks the folder by the rules above and loads it (`threads`: see LoadArcTasks).
+// Reads a folder's ARC files on up to `threads` threads (0: one a core, at most 4) in
+// contiguous parts joined in order: the set and its errors are those of one thread.
+// Parsing is most of loading a corpus (800 files: ~70 ms on one core).
+ArcFileLoader ParallelArcFileLoader(int threads = 0);
+
+// Picks the folder by the rules above and loads it with ParallelArcFileLoader(threads).
 // Throws InputError.
 ArcSource LoadArcSource(const std::string& cli_dir, const std::string& scene_dir, const std::string& split,
                         int threads = 0);

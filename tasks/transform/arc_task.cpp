@@ -6,7 +6,6 @@
 #include "tasks/transform/arc_task.h"
 
 #include <algorithm>
-#include <thread>
 #include <cctype>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -113,44 +112,6 @@ std::vector<std::filesystem::path> ListJsonFiles(const std::filesystem::path& fo
     return files;
 }
 
-// Files [begin, end) in order into `set`.
-void LoadRange(const std::vector<std::filesystem::path>& files, size_t begin, size_t end, const std::string& split,
-               ArcTaskSet& set) {
-    for (size_t i = begin; i < end; ++i) {
-        try {
-            ArcTask task = LoadArcTaskFile(files[i]);
-            task.split = split;
-            set.tasks.push_back(std::move(task));
-        } catch (const InputError& e) {
-            set.errors.emplace_back(e.what());
-        }
-    }
-}
-
-// Parsing is most of loading a corpus (800 files: ~70 ms on one core), so contiguous
-// parts are parsed on up to 4 threads and joined in order: the set and its error list
-// are the same as from one thread.
-void LoadFiles(const std::vector<std::filesystem::path>& files, const std::string& split, int max_threads,
-               ArcTaskSet& set) {
-    constexpr size_t kFilesPerThread = 64;  // fewer files are not worth a thread
-    const size_t wanted = max_threads > 0 ? static_cast<size_t>(max_threads)
-                                          : std::min<size_t>(std::thread::hardware_concurrency(), 4);
-    const size_t threads = std::clamp<size_t>(wanted, 1, std::max<size_t>(1, files.size() / kFilesPerThread));
-    std::vector<ArcTaskSet> parts(threads);
-    std::vector<std::thread> workers;
-    for (size_t t = 1; t < threads; ++t)
-        workers.emplace_back([&, t] {
-            LoadRange(files, files.size() * t / threads, files.size() * (t + 1) / threads, split, parts[t]);
-        });
-    LoadRange(files, 0, files.size() / threads, split, parts[0]);
-    for (std::thread& w : workers) w.join();
-    set.tasks.reserve(set.tasks.size() + files.size());
-    for (ArcTaskSet& part : parts) {
-        for (ArcTask& task : part.tasks) set.tasks.push_back(std::move(task));
-        for (std::string& error : part.errors) set.errors.push_back(std::move(error));
-    }
-}
-
 bool IsFolder(const std::filesystem::path& p) {
     std::error_code ec;
     return std::filesystem::is_directory(p, ec);
@@ -177,6 +138,19 @@ ArcTask LoadArcTaskFile(const std::filesystem::path& file) {
     return task;
 }
 
+void LoadArcTaskFiles(const std::vector<std::filesystem::path>& files, size_t begin, size_t end,
+                      const std::string& split, ArcTaskSet& set) {
+    for (size_t i = begin; i < end && i < files.size(); ++i) {
+        try {
+            ArcTask task = LoadArcTaskFile(files[i]);
+            task.split = split;
+            set.tasks.push_back(std::move(task));
+        } catch (const InputError& e) {
+            set.errors.emplace_back(e.what());
+        }
+    }
+}
+
 std::optional<ArcSplit> ParseArcSplit(std::string_view name) {
     if (name == "training") return ArcSplit::Training;
     if (name == "evaluation") return ArcSplit::Evaluation;
@@ -184,7 +158,10 @@ std::optional<ArcSplit> ParseArcSplit(std::string_view name) {
     return std::nullopt;
 }
 
-ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split, int threads) {
+ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split, const ArcFileLoader& loader) {
+    const ArcFileLoader load = loader ? loader : [](const auto& files, const std::string& name, ArcTaskSet& set) {
+        LoadArcTaskFiles(files, 0, files.size(), name, set);
+    };
     const std::string label = where.string();
     const std::string problem = IsFolder(where) ? "" : PathProblem(where);
     if (problem == "no such file") throw InputError(label + ": no such file or folder");
@@ -213,7 +190,7 @@ ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split, int 
             if (!present) throw InputError(label + ": no " + name + "/ folder");
             const auto files = ListJsonFiles(where / name);
             if (files.empty()) throw InputError((where / name).string() + ": no .json task files in this folder");
-            LoadFiles(files, name, threads, set);
+            load(files, name, set);
         };
         if (split == ArcSplit::All) {
             // Either half alone is still a usable corpus.
@@ -230,7 +207,7 @@ ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split, int 
             throw InputError(label + ": no " + split_name + "/ folder here, only task files (ask for all)");
         const auto files = ListJsonFiles(where);
         if (files.empty()) throw InputError(label + ": no .json task files in this folder");
-        LoadFiles(files, "", threads, set);
+        load(files, "", set);
     }
     std::sort(set.tasks.begin(), set.tasks.end(), [](const ArcTask& a, const ArcTask& b) {
         return a.split != b.split ? a.split < b.split : a.id < b.id;

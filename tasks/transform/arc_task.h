@@ -5,6 +5,7 @@
 // and one test input; a test output is optional (then the prediction is not scored).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -54,8 +55,15 @@ struct ArcTaskSet {
 // A single bad file gives no tasks and one error. A plain folder (non-recursive) or a
 // single file has no splits: its tasks get split "" and only All is accepted (a
 // training or evaluation split there is an InputError). A training/evaluation folder
-// needs the split asked for (All takes whichever of the two exist). Files are parsed
-// on up to `threads` threads (0: one a core, at most 4); the result is the same.
-ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split = ArcSplit::All, int threads = 0);
+// needs the split asked for (All takes whichever of the two exist). `loader` reads a
+// folder's files (sorted) into the set in their order; the default does it on the
+// calling thread with LoadArcTaskFiles (app/sources/ parses on several threads).
+using ArcFileLoader =
+    std::function<void(const std::vector<std::filesystem::path>& files, const std::string& split, ArcTaskSet& set)>;
+ArcTaskSet LoadArcTasks(const std::filesystem::path& where, ArcSplit split = ArcSplit::All,
+                        const ArcFileLoader& loader = {});
+// Appends files [begin, end) to `set` in order: a task each, or its error.
+void LoadArcTaskFiles(const std::vector<std::filesystem::path>& files, size_t begin, size_t end,
+                      const std::string& split, ArcTaskSet& set);
 
 }  // namespace gpm

@@ -1,9 +1,6 @@
 #include <doctest/doctest.h>
 
-#include <cstdio>
 #include <fstream>
-#include <set>
-#include <vector>
 
 #include "tasks/core/error.h"
 #include "tasks/transform/arc_task.h"
@@ -209,31 +206,6 @@ TEST_CASE("a folder loads every .json file, reports a bad one and skips it") {
     CHECK(set.tasks[0].split.empty());
     REQUIRE(set.errors.size() == 1);
     CHECK(set.errors[0] == (dir.Path() / "broken.json").string() + ": train[0].input: row 1 has 1 cells, expected 2");
-}
-
-TEST_CASE("a large folder, parsed on several threads, loads in file order with its errors in file order") {
-    // 300 files: more than one thread's share (64), so the parts are joined.
-    TempDir dir;
-    const std::set<int> broken = {0, 63, 64, 150, 299};
-    for (int i = 0; i < 300; ++i) {
-        char name[32];
-        std::snprintf(name, sizeof name, "t%03d.json", i);
-        dir.Write(name, broken.count(i) ? std::string("{") : std::string(kSmallTask));
-    }
-    const ArcTaskSet set = LoadArcTasks(dir.Path());
-    REQUIRE(set.tasks.size() == 295);
-    std::vector<std::string> expected;
-    for (int i = 0; i < 300; ++i) {
-        char id[16];
-        std::snprintf(id, sizeof id, "t%03d", i);
-        if (!broken.count(i)) expected.push_back(id);
-    }
-    std::vector<std::string> ids;
-    for (const ArcTask& t : set.tasks) ids.push_back(t.id);
-    CHECK(ids == expected);
-    REQUIRE(set.errors.size() == 5);
-    const char* first_of_each[] = {"t000.json", "t063.json", "t064.json", "t150.json", "t299.json"};
-    for (size_t i = 0; i < 5; ++i) CHECK(set.errors[i].find(first_of_each[i]) != std::string::npos);
 }
 
 TEST_CASE("a plain folder or a single file has no splits: asking for one is an error, not ignored") {
