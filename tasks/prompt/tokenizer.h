@@ -24,7 +24,8 @@
 // a run of bytes that are not valid UTF-8 is a piece of its own, byte-pair merged,
 // and the valid text on either side is cut as if the run were the end or the start
 // of the text. So Encode(a + junk + b) == Encode(a) + merge(junk) + Encode(b) for
-// valid a and b, and Decode(Encode(text)) == text for every byte string.
+// valid a and b, and Decode(Encode(text)) == text for every byte string (with " "
+// before it where a Hugging Face ByteLevel step adds a prefix space: AddsPrefixSpace).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -82,6 +83,9 @@ public:
     const std::string& Source() const { return m_source; }
     TokenizerFormat Format() const { return m_format; }
     const std::vector<SplitPattern>& Patterns() const { return m_patterns; }
+    // Hugging Face ByteLevel add_prefix_space (its default when the field is missing):
+    // a text not starting with " " is encoded with one before it.
+    bool AddsPrefixSpace() const { return m_add_prefix_space; }
 
     // ---- encoding
     std::vector<TokenId> Encode(std::string_view text) const;

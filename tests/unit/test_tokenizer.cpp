@@ -482,4 +482,11 @@ TEST_CASE("Hugging Face ByteLevel add_prefix_space adds a space the first token 
     CHECK(r.ids == std::vector<TokenId>{*t.Find(" a"), *t.Find(" a")});
     CHECK(r.offsets == std::vector<std::uint32_t>{0, 1, 3});
     CHECK(t.Encode(" a") == std::vector<TokenId>{*t.Find(" a")});
+    CHECK(t.AddsPrefixSpace());
+    CHECK(t.Decode(t.Encode("a")) == " a");  // the space is the tokenizer's, as in Hugging Face
+    // A misspelt key is not the field: the default (true) holds, as Hugging Face reads it
+    // (the fuzzer's regression tokenizer_huggingface/misspelt_add_prefix_space.json).
+    j["pre_tokenizer"].erase("add_prefix_space");
+    j["pre_tokenizer"][" add_prefix_space"] = false;
+    CHECK(Tokenizer::FromHuggingFaceJson(j.dump(), "p.json", "p").AddsPrefixSpace());
 }
