@@ -13,6 +13,7 @@
 #include "render/egl_backend.h"
 #include "render/gl_functions.h"
 #include "render/offscreen_backend.h"
+#include "render/software_backend.h"
 
 namespace gpm::render {
 namespace detail {
@@ -151,14 +152,15 @@ std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
     if (!error) error = &scratch;
     const char* chosen = std::getenv("GPM_OFFSCREEN");
     const std::string wanted = chosen ? chosen : "";
+    if (wanted.empty() || wanted == "software") return detail::CreateSoftwareBackend(size, error);
     if (wanted == "egl") return detail::CreateEglBackend(size, detail::kEglLibrary, error);
-    if (!wanted.empty() && wanted != "osmesa") {
-        *error = "GPM_OFFSCREEN=" + wanted + ": expected osmesa or egl";
+    if (wanted != "osmesa") {
+        *error = "GPM_OFFSCREEN=" + wanted + ": expected software, osmesa or egl";
         return nullptr;
     }
     auto backend = detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
-    if (backend || !wanted.empty() || error->find("cannot open") == std::string::npos) return backend;
-    // No OSMesa (Mesa 25.1 and later): EGL surfaceless draws the same frames.
+    if (backend || error->find("cannot open") == std::string::npos) return backend;
+    // No OSMesa (Mesa 25.1 and later): EGL surfaceless draws with the same llvmpipe.
     std::string egl_error;
     backend = detail::CreateEglBackend(size, detail::kEglLibrary, &egl_error);
     if (!backend) *error += "; and " + egl_error;

@@ -87,12 +87,12 @@ std::string DescribeDiff(const ImageDiff& d) {
     return text;
 }
 
-std::string CheckGolden(const std::string& name, const render::Image& actual) {
+std::string CheckGolden(const std::string& name, const render::Image& actual, const GoldenCheck& check) {
     const std::string golden_path = std::string(GPM_SOURCE_DIR) + "/screenshots/" + name + ".png";
     const std::string out_dir = std::string(GPM_BINARY_DIR) + "/golden-failures";
     const char* update = std::getenv("UPDATE_GOLDENS");
     std::string error;
-    if (update && std::string(update) == "1") {
+    if (check.may_update && update && std::string(update) == "1") {
         if (!render::WritePng(golden_path, actual, &error, render::PngSpeed::Smallest)) return error;
         return "";
     }
@@ -102,12 +102,13 @@ std::string CheckGolden(const std::string& name, const render::Image& actual) {
     const ImageDiff d = CompareImages(actual, golden);
     if (WithinGoldenTolerance(d)) return "";
     std::filesystem::create_directories(out_dir);
-    render::WritePng(out_dir + "/" + name + ".actual.png", actual, &error);
-    if (d.same_size) render::WritePng(out_dir + "/" + name + ".diff.png", d.diff, &error);
+    const std::string stem = out_dir + "/" + name + "." + check.renderer;
+    render::WritePng(stem + ".actual.png", actual, &error);
+    if (d.same_size) render::WritePng(stem + ".diff.png", d.diff, &error);
     if (!d.same_size)
         return name + ": size " + std::to_string(actual.width) + "x" + std::to_string(actual.height) + ", golden is " +
                std::to_string(golden.width) + "x" + std::to_string(golden.height) + "; actual written to " + out_dir;
-    return name + ": " + DescribeDiff(d) + "; actual and diff written to " + out_dir;
+    return name + " (" + check.renderer + "): " + DescribeDiff(d) + "; actual and diff written to " + out_dir;
 }
 
 }  // namespace gpm::testing

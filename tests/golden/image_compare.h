@@ -37,9 +37,14 @@ bool WithinGoldenTolerance(const ImageDiff& d);
 // "3 pixels in 1 cluster: 3 px at (10,20)-(11,21)", the largest clusters first.
 std::string DescribeDiff(const ImageDiff& d);
 
-// Compares `actual` with screenshots/NAME.png. With UPDATE_GOLDENS=1 rewrites the
-// golden instead. On failure writes NAME.actual.png and NAME.diff.png under the build
-// folder and returns a message saying where and what differs; returns "" on success.
-std::string CheckGolden(const std::string& name, const render::Image& actual);
+// Compares `actual` with screenshots/NAME.png. With UPDATE_GOLDENS=1 and `may_update`
+// rewrites the golden instead. On failure writes NAME.RENDERER.actual.png and
+// NAME.RENDERER.diff.png under the build folder and returns a message saying where and
+// what differs; returns "" on success.
+struct GoldenCheck {
+    std::string renderer = "software";  // the offscreen backend that drew `actual`
+    bool may_update = true;
+};
+std::string CheckGolden(const std::string& name, const render::Image& actual, const GoldenCheck& check = {});
 
 }  // namespace gpm::testing

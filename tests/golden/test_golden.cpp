@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -83,7 +84,11 @@ gpm::render::Image StatusLineFrame(gpm::render::Backend& backend, gpm::render::F
 
 }  // namespace
 
-TEST_CASE("every scene matches its golden screenshot") {
+// Every scene drawn by the default offscreen renderer (the software rasteriser: what
+// `gpm snapshot` and `gpm export` give) and by OSMesa (the GL renderer the window
+// runs, on llvmpipe): both within the tolerance of one golden. UPDATE_GOLDENS=1
+// rewrites the goldens from the first; the second is then still compared.
+TEST_CASE("every scene matches its golden screenshot, drawn by the software rasteriser and by OSMesa") {
     // Every ARC scene's prompt pane counts tokens: without an encoding they would all
     // differ, so the goldens are compared only with the encodings there.
     if (!gpm::AnyEncodingAvailable())
@@ -96,11 +101,16 @@ TEST_CASE("every scene matches its golden screenshot") {
     for (const auto& scene : scenes) {
         CAPTURE(scene.filename().string());
         const gpm::AppState state = gpm::LoadSceneFile(scene.string());
-        const auto image = gpm::RenderSceneOffscreen(state, DemoDir());
-        CHECK(image.width == state.window_width);
-        CHECK(image.height == state.window_height);
-        const std::string problem = gpm::testing::CheckGolden(scene.stem().string(), image);
-        CHECK_MESSAGE(problem.empty(), problem);
+        for (const std::string renderer : {"software", "osmesa"}) {
+            setenv("GPM_OFFSCREEN", renderer.c_str(), 1);
+            const auto image = gpm::RenderSceneOffscreen(state, DemoDir());
+            unsetenv("GPM_OFFSCREEN");
+            CHECK(image.width == state.window_width);
+            CHECK(image.height == state.window_height);
+            const std::string problem =
+                gpm::testing::CheckGolden(scene.stem().string(), image, {renderer, renderer == "software"});
+            CHECK_MESSAGE(problem.empty(), problem);
+        }
     }
 }
 

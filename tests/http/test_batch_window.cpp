@@ -54,7 +54,7 @@ TEST_CASE("window: Import batch results imports a run's results file on a job an
     dialog.Path() = dir / "results.jsonl";
     ui.Frame();
     ui.Click("batch_import/import");
-    for (int i = 0; i < 2000 && dialog.Running(); ++i) ui.Frame();
+    ui.FramesWhile([&] { return dialog.Running(); });
     ui.Frame();
     REQUIRE_FALSE(dialog.Running());
     CHECK(dialog.Report().find("imported 8 items (8 answers, 0 model errors)") != std::string::npos);
@@ -65,7 +65,7 @@ TEST_CASE("window: Import batch results imports a run's results file on a job an
 
     // The same file again changes nothing.
     ui.Click("batch_import/import");
-    for (int i = 0; i < 2000 && dialog.Running(); ++i) ui.Frame();
+    ui.FramesWhile([&] { return dialog.Running(); });
     ui.Frame();
     CHECK(dialog.Report().find("imported 0 items") != std::string::npos);
     CHECK(store.Results(id).size() == 8);
@@ -144,7 +144,7 @@ TEST_CASE("window: the PCFG sweep view lists a batch run as one, and its menu im
     dialog.Path() = dir / "r.jsonl";
     ui.Frame();
     ui.Click("batch_import/import");
-    for (int i = 0; i < 2000 && dialog.Running(); ++i) ui.Frame();
+    ui.FramesWhile([&] { return dialog.Running(); });
     ui.Frame();
     REQUIRE_FALSE(dialog.Running());
     CHECK(dialog.Report().find("imported 3 items (3 answers, 0 model errors)") != std::string::npos);

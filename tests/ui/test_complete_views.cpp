@@ -260,8 +260,7 @@ TEST_CASE("sinusoid sweep runs every cell on the worker with progress") {
     auto* view = Find<gpm::SinusoidSweepView>(ui, "sinusoid-sweep");
     REQUIRE(view);
     ui.Click("sweep/run");
-    for (int i = 0; i < 300 && view->Running(); ++i) ui.Frame();
-    ui.Frame();
+    ui.FramesWhile([&] { return view->Running(); });
     REQUIRE(view->Cells().size() == 2);
     CHECK(view->Cells()[0].trials.size() == 3);
     CHECK(view->Cells()[1].trials.size() == 3);

@@ -75,12 +75,12 @@ TEST_CASE("improve views: Step starts a run paused, each Step is one environment
     gpm::ImproveView* view = Find(ui, "cartpole");
     REQUIRE(view);
     const auto wait_steps = [&](int n) {
-        for (int i = 0; i < 2000 && view->StepsSeen() < n; ++i) {
+        ui.FramesWhile([&] { return view->StepsSeen() < n; });
+        // Give an extra step the chance to show, were the worker not paused.
+        for (int i = 0; i < 20; ++i) {
             ui.Frame();
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
-        // Give an extra step the chance to show, were the worker not paused.
-        for (int i = 0; i < 20; ++i) ui.Frame();
     };
     ui.Click("cartpole/step");
     REQUIRE(view->Running());
@@ -96,11 +96,7 @@ TEST_CASE("improve views: Step starts a run paused, each Step is one environment
     CHECK(view->StepsSeen() == 4);
     CHECK(view->Paused());
     ui.Click("cartpole/stop");
-    for (int i = 0; i < 2000 && view->Running(); ++i) {
-        ui.Frame();
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ui.Frame();
+    ui.FramesWhile([&] { return view->Running(); });
     CHECK_FALSE(view->Running());
     REQUIRE(view->Run().has_value());
     CHECK(view->Run()->status == gpm::kRunCancelled);
@@ -113,11 +109,7 @@ TEST_CASE("improve views: a started run stores every episode") {
     gpm::ImproveView* view = Find(ui, "grid");
     REQUIRE(view);
     ui.Click("grid/start");
-    for (int i = 0; i < 5000 && view->Running(); ++i) {
-        ui.Frame();
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ui.Frame();
+    ui.FramesWhile([&] { return view->Running(); });
     REQUIRE(view->Run().has_value());
     CHECK(view->Run()->status == gpm::kRunFinished);
     CHECK(view->Run()->episodes[0].size() == 4);

@@ -42,8 +42,7 @@ gpm::AppState SweepState(nlohmann::json state, const std::string& model = "built
 }
 
 void WaitForSweep(UiDriver& ui, gpm::PcfgSweepView& view) {
-    for (int i = 0; i < 3000 && view.Running(); ++i) ui.Frame();
-    ui.Frame();
+    ui.FramesWhile([&] { return view.Running(); });
     REQUIRE_FALSE(view.Running());
 }
 

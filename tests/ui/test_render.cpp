@@ -1,4 +1,4 @@
-// render/: the offscreen (OSMesa) and window (GLFW) backends, capture, PNG files and
+// render/: the offscreen (software, OSMesa, EGL) and window (GLFW) backends, capture, PNG files and
 // the font set. The window cases need a display (the `window` test runs them under
 // `xvfb-run -a`); elsewhere they are skipped (tests/skip.h).
 #include <doctest/doctest.h>
@@ -8,12 +8,14 @@
 #include <cstdlib>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "render/backend.h"
 #include "render/fonts.h"
 #include "render/egl_backend.h"
 #include "render/osmesa_backend.h"
+#include "render/software_backend.h"
 #include "render/png.h"
 #include "tests/skip.h"
 
@@ -127,104 +129,116 @@ render::Image PatternImage(int width, int height) {
 
 }  // namespace
 
-TEST_CASE("offscreen backend: size, opaque pixels, colours, top-left origin") {
-    ImGuiScope imgui;
-    std::string error;
-    auto backend = render::CreateOffscreenBackend({320, 200}, &error);
-    REQUIRE_MESSAGE(backend, error);
-    CHECK(std::string(backend->Name()) == "osmesa");
-    CHECK_FALSE(backend->IsWindow());
-    CHECK(backend->FramebufferSize().width == 320);
-    CHECK(backend->FramebufferSize().height == 200);
-    MESSAGE("offscreen context: ", backend->ContextDescription());
-
-    const render::Image image = RenderTestFrame(*backend);
-    REQUIRE(image.width == 320);
-    REQUIRE(image.height == 200);
-    REQUIRE(image.rgba.size() == 320u * 200u * 4u);
-    CheckTestFrame(image);
-    CHECK(ImGui::GetIO().DisplaySize.x == 320.0f);
-    CHECK(ImGui::GetIO().DisplaySize.y == 200.0f);
+// The three offscreen backends, by the name GPM_OFFSCREEN gives them.
+std::unique_ptr<render::Backend> MakeOffscreen(const std::string& kind, render::Size size, std::string* error) {
+    if (kind == "osmesa") return render::detail::CreateOsMesaBackend(size, render::detail::kOsMesaLibrary, error);
+    if (kind == "egl") return render::detail::CreateEglBackend(size, render::detail::kEglLibrary, error);
+    return render::detail::CreateSoftwareBackend(size, error);
 }
 
-TEST_CASE("offscreen backend: the same frame renders to the same bytes") {
-    ImGuiScope imgui;
-    std::string error;
-    auto backend = render::CreateOffscreenBackend({320, 200}, &error);
-    REQUIRE_MESSAGE(backend, error);
-    RenderTestFrame(*backend);  // the first frames settle window layout
-    RenderTestFrame(*backend);
-    const render::Image first = RenderTestFrame(*backend);
-    const render::Image second = RenderTestFrame(*backend);
-    CHECK(first.rgba == second.rgba);
+TEST_CASE("offscreen backends: size, opaque pixels, colours, top-left origin, the same bytes each frame") {
+    for (const std::string kind : {"software", "osmesa", "egl"}) {
+        CAPTURE(kind);
+        ImGuiScope imgui;
+        std::string error;
+        auto backend = MakeOffscreen(kind, {320, 200}, &error);
+        REQUIRE_MESSAGE(backend, error);
+        CHECK(backend->Name() == kind);
+        CHECK_FALSE(backend->IsWindow());
+        CHECK(backend->FramebufferSize().width == 320);
+        CHECK(backend->FramebufferSize().height == 200);
+        MESSAGE(kind, ": ", backend->ContextDescription());
+
+        const render::Image image = RenderTestFrame(*backend);
+        REQUIRE(image.width == 320);
+        REQUIRE(image.height == 200);
+        REQUIRE(image.rgba.size() == 320u * 200u * 4u);
+        CheckTestFrame(image);
+        CHECK(ImGui::GetIO().DisplaySize.x == 320.0f);
+        CHECK(ImGui::GetIO().DisplaySize.y == 200.0f);
+
+        RenderTestFrame(*backend);  // the first frames settle window layout
+        const render::Image first = RenderTestFrame(*backend);
+        const render::Image second = RenderTestFrame(*backend);
+        CHECK(first.rgba == second.rgba);
+    }
 }
 
-TEST_CASE("offscreen backend: one at a time, and again after the first is gone") {
+TEST_CASE("offscreen backends: the software rasteriser is the default and GPM_OFFSCREEN chooses") {
     ImGuiScope imgui;
     std::string error;
-    auto first = render::CreateOffscreenBackend({64, 48}, &error);
+    unsetenv("GPM_OFFSCREEN");
+    CHECK(std::string(render::CreateOffscreenBackend({64, 64}, &error)->Name()) == "software");
+    for (const std::string kind : {"software", "osmesa", "egl"}) {
+        setenv("GPM_OFFSCREEN", kind.c_str(), 1);
+        auto backend = render::CreateOffscreenBackend({64, 64}, &error);
+        REQUIRE_MESSAGE(backend, error);
+        CHECK(backend->Name() == kind);
+    }
+    setenv("GPM_OFFSCREEN", "vulkan", 1);
+    CHECK(render::CreateOffscreenBackend({64, 64}, &error) == nullptr);
+    CHECK(error == "GPM_OFFSCREEN=vulkan: expected software, osmesa or egl");
+    unsetenv("GPM_OFFSCREEN");
+}
+
+TEST_CASE("offscreen backends: one GL backend at a time, and again after the first is gone") {
+    ImGuiScope imgui;
+    std::string error;
+    auto first = MakeOffscreen("osmesa", {64, 48}, &error);
     REQUIRE_MESSAGE(first, error);
-    CHECK(render::CreateOffscreenBackend({64, 48}, &error) == nullptr);
+    CHECK(MakeOffscreen("egl", {64, 48}, &error) == nullptr);
     CHECK(error.find("already") != std::string::npos);
+    // The software rasteriser has no GL state to share.
+    CHECK(MakeOffscreen("software", {64, 48}, &error) != nullptr);
     RenderTestFrame(*first);
     first.reset();
 
-    auto second = render::CreateOffscreenBackend({320, 200}, &error);
+    auto second = MakeOffscreen("osmesa", {320, 200}, &error);
     REQUIRE_MESSAGE(second, error);
     CheckTestFrame(RenderTestFrame(*second));
 }
 
-TEST_CASE("offscreen backend: errors say what is wrong") {
+TEST_CASE("offscreen backends: errors say what is wrong") {
     ImGuiScope imgui;
     std::string error;
     CHECK(render::detail::CreateOsMesaBackend({64, 64}, "libOSMesa-not-here.so.8", &error) == nullptr);
     CHECK(error.find("libosmesa6") != std::string::npos);
     CHECK(error.find("libOSMesa-not-here.so.8") != std::string::npos);
+    CHECK(render::detail::CreateEglBackend({64, 64}, "libEGL-not-here.so.1", &error) == nullptr);
+    CHECK(error.find("libegl1") != std::string::npos);
 
-    CHECK(render::CreateOffscreenBackend({0, 200}, &error) == nullptr);
-    CHECK(error.find("0x200") != std::string::npos);
-
+    for (const std::string kind : {"software", "osmesa", "egl"}) {
+        CHECK(MakeOffscreen(kind, {0, 200}, &error) == nullptr);
+        CHECK(error.find("0x200") != std::string::npos);
+        CHECK(MakeOffscreen(kind, {20000, 20}, &error) == nullptr);
+        CHECK(error.find("20000x20") != std::string::npos);
+    }
     // A failed attempt leaves nothing behind.
-    auto backend = render::CreateOffscreenBackend({32, 32}, &error);
+    auto backend = MakeOffscreen("osmesa", {32, 32}, &error);
     CHECK_MESSAGE(backend, error);
 }
 
-TEST_CASE("EGL surfaceless backend: the test frame, as OSMesa draws it within a level or two") {
+TEST_CASE("offscreen backends: the test frame as OSMesa draws it, within a level or two") {
     ImGuiScope imgui;
     std::string error;
     render::Image osmesa;
     {
-        auto backend = render::CreateOffscreenBackend({320, 200}, &error);
+        auto backend = MakeOffscreen("osmesa", {320, 200}, &error);
         REQUIRE_MESSAGE(backend, error);
         RenderTestFrame(*backend);
         osmesa = RenderTestFrame(*backend);
     }
-    auto egl = render::detail::CreateEglBackend({320, 200}, render::detail::kEglLibrary, &error);
-    REQUIRE_MESSAGE(egl, error);
-    CHECK(std::string(egl->Name()) == "egl");
-    MESSAGE("EGL context: ", egl->ContextDescription());
-    RenderTestFrame(*egl);
-    const render::Image image = RenderTestFrame(*egl);
-    CheckTestFrame(image);
-    REQUIRE(image.rgba.size() == osmesa.rgba.size());
-    int far = 0;
-    for (size_t i = 0; i < image.rgba.size(); ++i) far += std::abs(int(image.rgba[i]) - int(osmesa.rgba[i])) > 2;
-    CHECK(far == 0);
-}
-
-TEST_CASE("EGL and GPM_OFFSCREEN: errors say what is wrong") {
-    ImGuiScope imgui;
-    std::string error;
-    CHECK(render::detail::CreateEglBackend({64, 64}, "libEGL-not-here.so.1", &error) == nullptr);
-    CHECK(error.find("libegl1") != std::string::npos);
-    setenv("GPM_OFFSCREEN", "vulkan", 1);
-    CHECK(render::CreateOffscreenBackend({64, 64}, &error) == nullptr);
-    CHECK(error == "GPM_OFFSCREEN=vulkan: expected osmesa or egl");
-    setenv("GPM_OFFSCREEN", "egl", 1);
-    auto egl = render::CreateOffscreenBackend({64, 64}, &error);
-    unsetenv("GPM_OFFSCREEN");
-    REQUIRE_MESSAGE(egl, error);
-    CHECK(std::string(egl->Name()) == "egl");
+    for (const std::string kind : {"software", "egl"}) {
+        CAPTURE(kind);
+        auto backend = MakeOffscreen(kind, {320, 200}, &error);
+        REQUIRE_MESSAGE(backend, error);
+        RenderTestFrame(*backend);
+        const render::Image image = RenderTestFrame(*backend);
+        REQUIRE(image.rgba.size() == osmesa.rgba.size());
+        int far = 0;
+        for (size_t i = 0; i < image.rgba.size(); ++i) far += std::abs(int(image.rgba[i]) - int(osmesa.rgba[i])) > 2;
+        CHECK(far == 0);
+    }
 }
 
 TEST_CASE("PNG: write and read back, fast and smallest") {

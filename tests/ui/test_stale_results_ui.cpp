@@ -107,11 +107,7 @@ TEST_CASE("improve views: the run shown is marked when the inspector would run o
     UiDriver ui(state, {1280, 1000});
     auto* view = Find<gpm::ImproveView>(ui, "grid");
     ui.Click("grid/start");
-    for (int i = 0; i < 5000 && view->Running(); ++i) {
-        ui.Frame();
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ui.Frame();
+    ui.FramesWhile([&] { return view->Running(); });
     REQUIRE(view->Run().has_value());
     REQUIRE_FALSE(view->Running());
     CHECK(view->StaleReason(*ui.wb).empty());

@@ -4,10 +4,13 @@
 // Widgets are found by the names they record in the test item registry.
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <functional>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "app/sources/arc_source.h"
 #include "app/ui_host.h"
@@ -114,10 +117,20 @@ public:
         Frame();
     }
 
+    // Frames while `busy()` holds, then one more: a worker's result is shown by the
+    // frame after it finished. Bounded by a minute of wall time, not by a count of
+    // frames (their speed depends on the renderer); a frame every millisecond at most.
+    void FramesWhile(const std::function<bool()>& busy) {
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+        while (busy() && std::chrono::steady_clock::now() < give_up) {
+            Frame();
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        Frame();
+    }
     // Frames until the ARC view's job (a prediction, a sweep) is done; bounded.
     void WaitForJob() {
-        for (int i = 0; i < 2000 && Arc().JobRunning(); ++i) Frame();
-        Frame();
+        FramesWhile([this] { return Arc().JobRunning(); });
         REQUIRE_FALSE(Arc().JobRunning());
     }
     // Whether the next frame draws the widget recorded as `name`.

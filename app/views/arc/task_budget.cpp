@@ -74,6 +74,8 @@ void TaskBudget::Update(const std::vector<ArcTask>& tasks, const BudgetSettings&
 }
 
 void TaskBudget::Poll() {
+    // Made synchronous while a count runs: it is waited for as well.
+    if (synchronous && m_pending.valid()) m_pending.wait();
     if (!m_pending.valid() || m_pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
     Answer answer = m_pending.get();
     m_error = answer.error;

@@ -1,0 +1,51 @@
+#pragma once
+// ImGui's draw data rasterised on the CPU, the way Mesa's llvmpipe draws it through the
+// ImGui OpenGL 3 renderer, so that a frame drawn here passes the goldens OSMesa made
+// (tests/ui/test_software_raster.cpp compares every scene). What that takes:
+//   - vertices snapped to 1/256 of a pixel, pixel centres at +0.5, and GL's fill rule
+//     (a pixel centre on an edge belongs to the triangle on its left or bottom side in
+//     GL's window coordinates, whose rows run bottom up);
+//   - colour and texture coordinates interpolated in float at pixel centres;
+//   - the font atlas sampled bilinearly with 8-bit weights, GL_REPEAT, as llvmpipe's
+//     8-bit path does, then multiplied by the colour in float;
+//   - the result made 8-bit and blended (source alpha, one minus source alpha) in
+//     8-bit arithmetic with exact rounding, as llvmpipe blends into an RGBA8 buffer;
+//   - the scissor rectangle computed from the clip rectangle as the renderer does
+//     (truncated to integers in GL's coordinates).
+// Pure computation: no ImGui context is needed, only its draw data.
+#include <imgui.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "render/backend.h"
+
+namespace gpm::render::detail {
+
+// RGBA8, top row first.
+struct RasterTexture {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;
+};
+
+// The whole frame: cleared to kBackground, then every command list of `draw_data`
+// drawn (commands whose texture is not `atlas`' id are drawn with the atlas too: the
+// program draws no other texture). Alpha ends at 255 (Capture's contract).
+void RasterizeDrawData(const ImDrawData& draw_data, const RasterTexture& atlas, Image* frame);
+
+// One triangle list into `frame` (exposed for tests): `indices` index `vertices`,
+// every three one triangle, at (position - offset) * scale in pixels, clipped to the
+// pixels [x0,x1) x [y0,y1).
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+void RasterizeTriangles(const ImDrawVert* vertices, const ImDrawIdx* indices, unsigned index_count,
+                        const RasterTexture& texture, PixelRect clip, Image* frame, ImVec2 offset = ImVec2(0, 0),
+                        ImVec2 scale = ImVec2(1, 1));
+
+// The pixels the renderer's glScissor leaves for a clip rectangle (ImGui coordinates,
+// x0 y0 x1 y1) in a frame of `frame_height` rows; empty (x0 >= x1) when it draws nothing.
+PixelRect ScissorFromClipRect(float x0, float y0, float x1, float y1, int frame_width, int frame_height);
+
+}  // namespace gpm::render::detail
