@@ -81,6 +81,9 @@ if(GPM_FUZZ)
   endforeach()
   # The server answer parsers live in app/ but need nothing of it beyond the domain.
   target_sources(fuzz_answer PRIVATE app/models/llm/openai_protocol.cpp)
+  # The software rasteriser is plain computation over ImGui's vertex type.
+  target_sources(fuzz_raster PRIVATE render/software_raster.cpp)
+  target_include_directories(fuzz_raster PRIVATE /usr/include/imgui)
   if(NOT GPM_FUZZ_SCENE)
     return()
   endif()

@@ -88,9 +88,14 @@ public:
 
 // The ImGui context must exist before either is created; the backend installs the
 // ImGui platform/renderer bindings on it and removes them when destroyed.
-// Offscreen: OSMesa, or EGL surfaceless when GPM_OFFSCREEN=egl or libOSMesa cannot be
-// opened (Mesa 25.1 removed it). Goldens are OSMesa's: EGL differs by ±1 in a few pixels.
+// Offscreen: the software rasteriser (render/software_raster.h), unless GPM_OFFSCREEN
+// names osmesa or egl (llvmpipe through OSMesa, or EGL surfaceless, which OSMesa falls
+// back to when libOSMesa cannot be opened: Mesa 25.1 removed it). Goldens hold for
+// the software rasteriser and OSMesa alike; EGL differs from OSMesa by ±2 in a few pixels.
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error);
+// Whether CreateOffscreenBackend draws on the CPU (no GL library opened): then making
+// one costs little, and the cores are free for the data meanwhile.
+bool OffscreenIsSoftware();
 std::unique_ptr<Backend> CreateWindowBackend(Size size, const std::string& title, std::string* error);
 
 // True when a window can be opened (a display is set and GLFW initialises).

@@ -147,11 +147,22 @@ std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std
 
 }  // namespace detail
 
+namespace {
+std::string ChosenOffscreen() {
+    const char* chosen = std::getenv("GPM_OFFSCREEN");
+    return chosen ? chosen : "";
+}
+}  // namespace
+
+bool OffscreenIsSoftware() {
+    const std::string wanted = ChosenOffscreen();
+    return wanted.empty() || wanted == "software";
+}
+
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
     std::string scratch;
     if (!error) error = &scratch;
-    const char* chosen = std::getenv("GPM_OFFSCREEN");
-    const std::string wanted = chosen ? chosen : "";
+    const std::string wanted = ChosenOffscreen();
     if (wanted.empty() || wanted == "software") return detail::CreateSoftwareBackend(size, error);
     if (wanted == "egl") return detail::CreateEglBackend(size, detail::kEglLibrary, error);
     if (wanted != "osmesa") {

@@ -109,9 +109,7 @@ private:
         unsigned char* pixels = nullptr;
         int width = 0, height = 0;
         io.Fonts->GetTexDataAsRGBA32(&pixels, &width, &height);
-        m_atlas.width = width;
-        m_atlas.height = height;
-        m_atlas.rgba.assign(pixels, pixels + static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+        m_atlas = MakeRasterTexture(pixels, width, height);
         io.Fonts->SetTexID(AtlasTextureId());
         m_atlas_source = io.Fonts;
     }

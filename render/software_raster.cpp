@@ -64,6 +64,11 @@ void Sample(const RasterTexture& texture, float u, float v, float out[4]) {
     const std::uint8_t* b = texel(x1, y0);
     const std::uint8_t* c = texel(x0, y1);
     const std::uint8_t* d = texel(x1, y1);
+    if (texture.white) {  // lerps of 255 give 255: the same result, a quarter of the work
+        out[0] = out[1] = out[2] = 1.0f;
+        out[3] = static_cast<float>(lerp(lerp(a[3], b[3], wx), lerp(c[3], d[3], wx), wy)) / 255.0f;
+        return;
+    }
     for (int i = 0; i < 4; ++i)
         out[i] = static_cast<float>(lerp(lerp(a[i], b[i], wx), lerp(c[i], d[i], wx), wy)) / 255.0f;
 }
@@ -192,6 +197,17 @@ void RasterizeTriangle(Corner v0, Corner v1, Corner v2, const RasterTexture& tex
 }
 
 }  // namespace
+
+RasterTexture MakeRasterTexture(const std::uint8_t* rgba, int width, int height) {
+    RasterTexture t;
+    t.width = width;
+    t.height = height;
+    t.rgba.assign(rgba, rgba + static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+    t.white = true;
+    for (std::size_t i = 0; i < t.rgba.size() && t.white; i += 4)
+        t.white = t.rgba[i] == 255 && t.rgba[i + 1] == 255 && t.rgba[i + 2] == 255;
+    return t;
+}
 
 PixelRect ScissorFromClipRect(float x0, float y0, float x1, float y1, int frame_width, int frame_height) {
     if (x1 <= x0 || y1 <= y0) return {};

@@ -22,12 +22,15 @@
 
 namespace gpm::render::detail {
 
-// RGBA8, top row first.
+// RGBA8, top row first. `white` when every texel's colour is (255, 255, 255), as in
+// ImGui's font atlas: then only alpha needs filtering (the colour filters to 255).
 struct RasterTexture {
     int width = 0;
     int height = 0;
     std::vector<std::uint8_t> rgba;
+    bool white = false;
 };
+RasterTexture MakeRasterTexture(const std::uint8_t* rgba, int width, int height);
 
 // The whole frame: cleared to kBackground, then every command list of `draw_data`
 // drawn (commands whose texture is not `atlas`' id are drawn with the atlas too: the

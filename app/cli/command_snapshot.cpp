@@ -114,7 +114,7 @@ int RunSnapshot(const SnapshotOptions& o) {
         const AppState state = SnapshotScene(o, run);
         if (const std::string conflict = OutputConflict("--out", o.out, SnapshotReadPaths(o, state)); !conflict.empty())
             throw InputError(conflict);
-        // The GL context (Mesa and LLVM loaded, most of its cost) is made on a thread
+        // The host (with GL: Mesa and LLVM loaded, most of its cost) is made on a thread
         // while the tasks are read; a failure is left to Render, which says why.
         const render::Size size{state.window_width, state.window_height};
         std::unique_ptr<UiHost> host;
@@ -127,13 +127,15 @@ int RunSnapshot(const SnapshotOptions& o) {
             host_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         });
         const auto data_start = std::chrono::steady_clock::now();
-        // One thread: the other core makes the GL context meanwhile (0.01 s less).
-        const SnapshotData data = LoadSnapshotData(o, state, store.get(), run, 1);
+        // With GL one thread (the other core makes the context meanwhile: 0.01 s less);
+        // the software rasteriser's host is made in ~10 ms, so the tasks take the cores.
+        const SnapshotData data = LoadSnapshotData(o, state, store.get(), run, render::OffscreenIsSoftware() ? 0 : 1);
         const double data_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - data_start).count();
         make_host.join();
         for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
         if (!data.warning.empty()) std::fprintf(stderr, "%s: %s\n", command.c_str(), data.warning.c_str());
         SnapshotTimings t;
+        const std::string backend_name = host ? host->Backend().Name() : "none";
         OffscreenRenderer renderer;
         if (host) renderer.Adopt(std::move(host), size);
         const render::Image image = renderer.Render(state, data.arc, data.shown, o.frames, &t);
@@ -145,9 +147,9 @@ int RunSnapshot(const SnapshotOptions& o) {
         }
         if (o.timings)
             std::fprintf(stderr,
-                         "timings: tasks and run %.1f ms beside the GL context and shaders %.1f ms (a thread), views %.1f ms, "
+                         "timings: tasks and run %.1f ms beside the renderer %.1f ms (a thread, %s), views %.1f ms, "
                          "first frame %.1f ms, %d more frames %.1f ms (only the last drawn), capture %.1f ms, PNG %.1f ms\n",
-                         data_ms, host_ms + t.context_ms, t.load_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms,
+                         data_ms, host_ms + t.context_ms, backend_name.c_str(), t.load_ms, t.first_frame_ms, t.frames - 1, t.frames_ms, t.capture_ms,
                          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - png_start).count());
         return kExitOk;
     } catch (const InputError& e) {

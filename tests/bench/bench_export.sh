@@ -32,15 +32,21 @@ timed() {
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "gpm: $("$gpm" --version)"
 
-# 1. One snapshot of an ARC task at 1280x800, process start to PNG on disk.
-: >"$work/single"
-for _ in $(seq "$runs"); do
-  timed "$work/single" "$gpm" snapshot --view arc --arc-dir "$arc" --task 007bbfb7 --out "$work/single.png"
+# 1. One snapshot of an ARC task at 1280x800, process start to PNG on disk, with each
+# offscreen renderer (GPM_OFFSCREEN; the default is the software rasteriser).
+for renderer in software osmesa egl; do
+  : >"$work/single-$renderer"
+  for _ in $(seq "$runs"); do
+    GPM_OFFSCREEN=$renderer timed "$work/single-$renderer" "$gpm" snapshot --view arc --arc-dir "$arc" --task 007bbfb7 \
+      --out "$work/single.png"
+  done
+  GPM_OFFSCREEN=$renderer "$gpm" snapshot --view arc --arc-dir "$arc" --task 007bbfb7 --out "$work/single.png" \
+    --timings 2>&1 | tail -1
+  printf 'snapshot 007bbfb7, %s: median %s s, peak %s MiB (%s runs)\n' "$renderer" \
+    "$(cut -d' ' -f1 "$work/single-$renderer" | median)" \
+    "$(cut -d' ' -f2 "$work/single-$renderer" | max | awk '{ printf "%.1f", $1 / 1024 }')" "$runs"
 done
-"$gpm" snapshot --view arc --arc-dir "$arc" --task 007bbfb7 --out "$work/single.png" --timings 2>&1 | tail -1
-printf 'snapshot 007bbfb7: median %s s, peak %s MiB (%s runs)\n' \
-  "$(cut -d' ' -f1 "$work/single" | median)" \
-  "$(cut -d' ' -f2 "$work/single" | max | awk '{ printf "%.1f", $1 / 1024 }')" "$runs"
+cp "$work/single-software" "$work/single"
 
 # 1b. Side by side: headless Chromium screenshotting the same task drawn as HTML
 # (tests/bench/arc_task_html.py), at the same size, the same number of runs.
@@ -89,11 +95,16 @@ for jobs in 1 2; do
     "$(cut -d' ' -f2 "$work/batch" | awk '{ printf "%.1f", $1 / 1024 }')" "$(tail -1 "$work/stdout")"
 done
 
-# 4. Every test input of the corpus with the run's answers, --jobs 2, and the sheet.
-: >"$work/all.time"
-timed "$work/all.time" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 --out-dir "$work/all" --quiet
-printf 'export, all tasks, --jobs 2: %s s, peak %s MiB per process: %s\n' "$(cut -d' ' -f1 "$work/all.time")" \
-  "$(cut -d' ' -f2 "$work/all.time" | awk '{ printf "%.1f", $1 / 1024 }')" "$(tail -1 "$work/stdout")"
+# 4. Every test input of the corpus with the run's answers, --jobs 2, each renderer, and the sheet.
+for renderer in software osmesa; do
+  : >"$work/all.time"
+  rm -rf "$work/all"
+  GPM_OFFSCREEN=$renderer timed "$work/all.time" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 \
+    --out-dir "$work/all" --quiet
+  printf 'export, all tasks, --jobs 2, %s: %s s, peak %s MiB per process: %s\n' "$renderer" \
+    "$(cut -d' ' -f1 "$work/all.time")" "$(cut -d' ' -f2 "$work/all.time" | awk '{ printf "%.1f", $1 / 1024 }')" \
+    "$(tail -1 "$work/stdout")"
+done
 : >"$work/sheet"
 rm -rf "$work/all"
 timed "$work/sheet" "$gpm" export arc --arc-dir "$arc" --run last --jobs 2 --out-dir "$work/all" \

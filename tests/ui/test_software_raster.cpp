@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/backend.h"
 #include "render/osmesa_backend.h"
@@ -263,4 +264,27 @@ TEST_CASE("software backend: a frame is drawn when captured, from the draw lists
     CHECK(image.rgba[0] == 255);
     CHECK(image.rgba[1] == 0);
     CHECK(image.rgba[3] == 255);
+}
+
+TEST_CASE("software rasteriser: a white texture filters only alpha, to the same pixels as the general path") {
+    std::vector<std::uint8_t> texels;
+    for (int i = 0; i < 16 * 8; ++i) texels.insert(texels.end(), {255, 255, 255, static_cast<std::uint8_t>(i * 29)});
+    render::detail::RasterTexture white = render::detail::MakeRasterTexture(texels.data(), 16, 8);
+    CHECK(white.white);
+    render::detail::RasterTexture general = white;
+    general.white = false;
+    const ImDrawVert vertices[] = {{ImVec2(1.3f, 2.1f), ImVec2(0.01f, 0.02f), IM_COL32(250, 120, 30, 255)},
+                                   {ImVec2(60.7f, 5.5f), ImVec2(0.97f, 0.1f), IM_COL32(10, 220, 90, 200)},
+                                   {ImVec2(20.2f, 47.9f), ImVec2(0.4f, 0.99f), IM_COL32(90, 40, 255, 120)}};
+    const ImDrawIdx indices[] = {0, 1, 2};
+    const auto draw = [&](const render::detail::RasterTexture& texture) {
+        render::Image frame{64, 48, std::vector<std::uint8_t>(64 * 48 * 4, 40)};
+        render::detail::RasterizeTriangles(vertices, indices, 3, texture, {0, 0, 64, 48}, &frame);
+        return frame;
+    };
+    const render::Image a = draw(white), b = draw(general);
+    CHECK(a.rgba == b.rgba);
+    CHECK(a.rgba != std::vector<std::uint8_t>(64 * 48 * 4, 40));
+    texels[0] = 254;  // one texel not white: the general path
+    CHECK_FALSE(render::detail::MakeRasterTexture(texels.data(), 16, 8).white);
 }
