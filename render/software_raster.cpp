@@ -28,7 +28,8 @@ unsigned MulNorm(unsigned a, unsigned b) {
 }
 
 unsigned ToUnorm8(float v) {
-    v = std::clamp(v, 0.0f, 1.0f);
+    if (!(v > 0.0f)) return 0;  // NaN too
+    v = std::min(v, 1.0f);
     return static_cast<unsigned>(std::lrintf(v * 255.0f));
 }
 
@@ -47,15 +48,23 @@ int Wrap(int i, int n) {
     return i < 0 ? i + n : i;
 }
 
+// GL_REPEAT of a whole texel index held in a float, of any size.
+int WrapIndex(float index, int n) {
+    if (!(std::fabs(index) < 16777216.0f)) index = std::fmod(index, static_cast<float>(n));
+    return Wrap(static_cast<int>(index), n);
+}
+
 // Bilinear, GL_REPEAT, texel centres at +0.5, as llvmpipe filters an 8-bit texture:
 // weights rounded to 1/256, each lerp rounded to 8 bits. The texel in 0..1.
 void Sample(const RasterTexture& texture, float u, float v, float out[4]) {
-    const float s = u * static_cast<float>(texture.width) - 0.5f;
-    const float t = v * static_cast<float>(texture.height) - 0.5f;
+    float s = u * static_cast<float>(texture.width) - 0.5f;
+    float t = v * static_cast<float>(texture.height) - 0.5f;
+    if (!std::isfinite(s)) s = 0.0f;  // GL leaves the result undefined; we take texel 0
+    if (!std::isfinite(t)) t = 0.0f;
     const float fs = std::floor(s), ft = std::floor(t);
     const int wx = static_cast<int>((s - fs) * 256.0f + 0.5f), wy = static_cast<int>((t - ft) * 256.0f + 0.5f);
-    const int x0 = Wrap(static_cast<int>(fs), texture.width), x1 = Wrap(static_cast<int>(fs) + 1, texture.width);
-    const int y0 = Wrap(static_cast<int>(ft), texture.height), y1 = Wrap(static_cast<int>(ft) + 1, texture.height);
+    const int x0 = WrapIndex(fs, texture.width), x1 = (x0 + 1) % texture.width;
+    const int y0 = WrapIndex(ft, texture.height), y1 = (y0 + 1) % texture.height;
     const auto texel = [&](int x, int y) {
         return texture.rgba.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(texture.width) + static_cast<std::size_t>(x)) * 4;
     };
@@ -210,7 +219,11 @@ RasterTexture MakeRasterTexture(const std::uint8_t* rgba, int width, int height)
 }
 
 PixelRect ScissorFromClipRect(float x0, float y0, float x1, float y1, int frame_width, int frame_height) {
-    if (x1 <= x0 || y1 <= y0) return {};
+    if (!(x1 > x0) || !(y1 > y0)) return {};  // NaN too
+    // Far beyond any frame, so that the integer casts below stay defined.
+    constexpr float kFar = 1 << 28;
+    x0 = std::clamp(x0, -kFar, kFar), x1 = std::clamp(x1, -kFar, kFar);
+    y0 = std::clamp(y0, -kFar, kFar), y1 = std::clamp(y1, -kFar, kFar);
     // As ImGui's OpenGL 3 renderer calls glScissor, in GL's bottom-up rows.
     const int sx = static_cast<int>(x0);
     const int sy = static_cast<int>(static_cast<float>(frame_height) - y1);
@@ -243,11 +256,12 @@ std::vector<Corner> ClipSide(const std::vector<Corner>& polygon, int axis, float
         const double va = axis == 0 ? a.fx : a.fy, vb = axis == 0 ? b.fx : b.fy;
         const double t = (limit - va) / (vb - va);
         Corner c;
-        c.fx = static_cast<float>(a.fx + (b.fx - a.fx) * t);
-        c.fy = static_cast<float>(a.fy + (b.fy - a.fy) * t);
+        // In double: the difference of two floats near FLT_MAX overflows a float.
+        c.fx = static_cast<float>(a.fx + (static_cast<double>(b.fx) - a.fx) * t);
+        c.fy = static_cast<float>(a.fy + (static_cast<double>(b.fy) - a.fy) * t);
         if (axis == 0) c.fx = limit;
         else c.fy = limit;
-        for (int k = 0; k < 6; ++k) c.attr[k] = static_cast<float>(a.attr[k] + (b.attr[k] - a.attr[k]) * t);
+        for (int k = 0; k < 6; ++k) c.attr[k] = static_cast<float>(a.attr[k] + (static_cast<double>(b.attr[k]) - a.attr[k]) * t);
         out.push_back(c);
     }
     return out;
@@ -269,7 +283,10 @@ void RasterizeCorners(Corner v0, Corner v1, Corner v2, const RasterTexture& text
         polygon = ClipSide(polygon, axis, -kGuardBand, false);
         if (!polygon.empty()) polygon = ClipSide(polygon, axis, kGuardBand, true);
     }
-    for (Corner& c : polygon) SnapCorner(&c);
+    for (Corner& c : polygon) {
+        if (!(std::fabs(c.fx) <= kGuardBand && std::fabs(c.fy) <= kGuardBand)) return;  // rounding cannot take a corner out; were it to, skip it rather than overflow
+        SnapCorner(&c);
+    }
     for (std::size_t i = 2; i < polygon.size(); ++i) RasterizeTriangle(polygon[0], polygon[i - 1], polygon[i], texture, clip, frame);
 }
 
