@@ -15,6 +15,8 @@
 #include <cstring>
 #include <vector>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "app/sources/arc_source.h"
@@ -143,10 +145,16 @@ std::string LargestTaskId(const gpm::ArcTaskSet& set) {
     return best;
 }
 
-void BM_FrameLargestTask(benchmark::State& state) {
+// The largest ARC task with its answer shown, on a host whose first frames are drawn.
+struct LargestTaskFrame {
+    std::unique_ptr<gpm::UiHost> host;
+    std::unique_ptr<gpm::Workbench> wb;
+    std::string task;
+};
+std::optional<LargestTaskFrame> OpenLargestTask(benchmark::State& state) {
     if (!std::filesystem::exists(ArcDir())) {
         state.SkipWithError("ARC corpus not found: set GPM_ARC_DIR");
-        return;
+        return std::nullopt;
     }
     gpm::ArcSource source = gpm::LoadArcSource(ArcDir(), "", "all");
     gpm::AppState scene;
@@ -156,13 +164,34 @@ void BM_FrameLargestTask(benchmark::State& state) {
     arc.show_truth = true;
     gpm::SetArcState(scene, arc);
     std::string error;
-    auto host = gpm::UiHost::CreateOffscreen({1280, 800}, &error);
-    gpm::Workbench wb(scene, gpm::RegisteredViews(std::move(source)));
-    for (int i = 0; i < 5; ++i) host->Frame(wb);
-    for (auto _ : state) host->Frame(wb);  // NewFrame .. RenderDrawData + glFinish
-    state.SetLabel("task " + arc.task);
+    LargestTaskFrame f{gpm::UiHost::CreateOffscreen({1280, 800}, &error), nullptr, arc.task};
+    f.wb = std::make_unique<gpm::Workbench>(scene, gpm::RegisteredViews(std::move(source)));
+    for (int i = 0; i < 5; ++i) f.host->Frame(*f.wb);
+    return f;
+}
+
+// A frame as the offscreen backend draws it: with GL (GPM_OFFSCREEN=osmesa, as the
+// window draws) NewFrame .. RenderDrawData + glFinish; with the software rasteriser
+// only ImGui's side, since it rasterises when captured (BM_FrameAndCaptureLargestTask).
+void BM_FrameLargestTask(benchmark::State& state) {
+    auto f = OpenLargestTask(state);
+    if (!f) return;
+    for (auto _ : state) f->host->Frame(*f->wb);
+    state.SetLabel(std::string(f->host->Backend().Name()) + ", task " + f->task);
 }
 BENCHMARK(BM_FrameLargestTask)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A frame and its pixels in memory: what each exported image costs before its PNG.
+void BM_FrameAndCaptureLargestTask(benchmark::State& state) {
+    auto f = OpenLargestTask(state);
+    if (!f) return;
+    for (auto _ : state) {
+        f->host->Frame(*f->wb);
+        benchmark::DoNotOptimize(f->host->Capture());
+    }
+    state.SetLabel(std::string(f->host->Backend().Name()) + ", task " + f->task);
+}
+BENCHMARK(BM_FrameAndCaptureLargestTask)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FrameDemoTask(benchmark::State& state) {
     std::string error;
