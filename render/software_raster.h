@@ -2,9 +2,9 @@
 // ImGui's draw data rasterised on the CPU, the way Mesa's llvmpipe draws it through the
 // ImGui OpenGL 3 renderer, so that a frame drawn here passes the goldens OSMesa made
 // (tests/ui/test_software_raster.cpp compares every scene). What that takes:
-//   - vertices snapped to 1/256 of a pixel, pixel centres at +0.5, and GL's fill rule
-//     (a pixel centre on an edge belongs to the triangle on its left or bottom side in
-//     GL's window coordinates, whose rows run bottom up);
+//   - vertices snapped to 1/256 of a pixel, pixel centres at +0.5, and the top-left
+//     fill rule in GL's bottom-up rows: a pixel centre on an edge belongs to the
+//     triangle whose left edge it is or, in our top-down rows, whose bottom edge;
 //   - colour and texture coordinates interpolated in float at pixel centres;
 //   - the font atlas sampled bilinearly with 8-bit weights, GL_REPEAT, as llvmpipe's
 //     8-bit path does, then multiplied by the colour in float;
