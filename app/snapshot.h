@@ -26,7 +26,7 @@ struct ShownResults {
     RunRecord run;  // the run they come from: the view names it and counts it
 };
 
-// Draws scenes one after another on one GL context. Every image starts from a fresh
+// Draws scenes one after another with one backend. Every image starts from a fresh
 // ImGui context (UiHost::Reset), so it is the image a new process would draw; only the
 // context is reused. The Workbench is made before the context, as it always was.
 class OffscreenRenderer {

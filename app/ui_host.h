@@ -1,6 +1,6 @@
 #pragma once
 // Owns what drawing a Workbench needs: an ImGui context, the fonts, and a render
-// backend (a window, or OSMesa offscreen). Shared by the GUI, `gpm snapshot` and the
+// backend (a window, or offscreen: render::CreateOffscreenBackend). Shared by the GUI, `gpm snapshot` and the
 // UI tests, so all three draw exactly the same frames.
 #include <memory>
 #include <string>
@@ -29,8 +29,8 @@ public:
     // for the frames that only let the layout settle.
     bool Frame(Workbench& workbench, bool draw = true);
     // Offscreen: starts again as a host just created (a fresh ImGui context, style,
-    // fonts and input), keeping the GL context, so that the next image is drawn as by
-    // a new host without the cost of a context (batch export). Returns false and sets
+    // fonts and input), keeping the backend (and its GL context, if any), so that the
+    // next image is drawn as by a new host without the cost of a backend (batch export). Returns false and sets
     // *error when the backend cannot; the host is then unusable.
     bool Reset(std::string* error);
     // Reads back the frame just drawn (call before Present).
@@ -44,8 +44,9 @@ public:
 
     ImGuiIO& IO();
     render::Backend& Backend() { return *m_backend; }
-    // Made on a thread of its own: that thread compiles the renderer's device objects
-    // and lets go of the GL context; the thread that joins it uses the host from then on.
+    // Made on a thread of its own: that thread makes the renderer's device objects
+    // and lets go of the backend (a GL context is current on one thread at a time);
+    // the thread that joins it uses the host from then on.
     void HandToAnotherThread() {
         m_backend->PrepareDeviceObjects();
         m_backend->ReleaseThread();

@@ -1,10 +1,12 @@
 #pragma once
-// Where frames are drawn. Two backends share one ImGui OpenGL 3 renderer, so a window
-// and an offscreen snapshot look the same:
-//   - offscreen: OSMesa (libOSMesa opened at run time), for snapshots and tests;
+// Where frames are drawn:
+//   - offscreen, by default: the software rasteriser (render/software_raster.h), which
+//     draws the pixels llvmpipe draws, with no GL library opened;
+//   - offscreen with GL: OSMesa or EGL surfaceless (libOSMesa / libEGL opened at run time);
 //   - window: GLFW (which opens libGL itself).
-// No GL library is linked: every GL entry point is loaded through the backend's own
-// get-proc-address (docs/ARCHITECTURE.md, platform facts).
+// The GL backends share one ImGui OpenGL 3 renderer, so a window and a snapshot look
+// the same. No GL library is linked: every GL entry point is loaded through the
+// backend's own get-proc-address (docs/ARCHITECTURE.md, platform facts).
 //
 // Use:
 //   auto backend = CreateOffscreenBackend({1280, 800}, &error);   // ImGui context must exist
@@ -46,7 +48,7 @@ inline constexpr Rgb8 kBackground{0x1C, 0x1E, 0x22};
 class Backend {
 public:
     virtual ~Backend() = default;
-    virtual const char* Name() const = 0;  // "osmesa" or "glfw"
+    virtual const char* Name() const = 0;  // "software", "osmesa", "egl" or "glfw"
     // Pumps window events and prepares the renderer. Sets io.DisplaySize (and, for the
     // window, DeltaTime and input). Returns false when the user closed the window.
     virtual bool NewFrame() = 0;

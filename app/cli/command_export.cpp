@@ -1,7 +1,7 @@
 // `gpm export arc | pcfg | sinusoid`: batch export as PNG files (command_export.h).
 //
 // The parent loads the tasks and the run's results once, closes the store and forks
-// --jobs workers (one GL context each: render/ allows one backend per process, and a
+// --jobs workers (one renderer each: render/ allows one GL backend per process, and a
 // context is made only in the workers, never before the fork). Worker w renders the
 // items w, w + jobs, w + 2 jobs, ... and reports each on a pipe ("INDEX ok" or
 // "INDEX ERROR"); the parent shows the progress, stops the workers on Ctrl+C (each
@@ -112,7 +112,7 @@ double MsSince(std::chrono::steady_clock::time_point& t) {
 // The worker body, in a child process or (one job) in the command's own.
 void RenderItems(const ExportPlan& plan, int worker, int workers, const std::function<bool()>& stop,
                  const Report& report) {
-    OffscreenRenderer renderer;  // one GL context, made on the first image and reused
+    OffscreenRenderer renderer;  // one backend, made on the first image and reused
     WorkerTimings timings;
     for (size_t i = static_cast<size_t>(worker); i < plan.items.size(); i += static_cast<size_t>(workers)) {
         if (stop()) break;
@@ -850,7 +850,7 @@ namespace {
 void AddOutputOptions(CLI::App* cmd, ExportOutput& o) {
     cmd->add_option("--out-dir", o.out_dir, "Folder for the PNG files (made if missing)")->required();
     AddSizeOption(cmd, o.size, "Image size (default 1280x800)");
-    cmd->add_option("--jobs", o.jobs, "Worker processes, one GL context each (default: the cores)")->check(CLI::Range(1, 256));
+    cmd->add_option("--jobs", o.jobs, "Worker processes, one renderer each (default: the cores)")->check(CLI::Range(1, 256));
     cmd->add_option("--sheet", o.sheet, "Contact sheet PNG of every image; an HTML index is written beside it");
     cmd->add_flag("--timings", o.timings, "Print where each worker's time went, per image");
     AddQuietFlag(cmd, o.quiet);

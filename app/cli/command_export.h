@@ -1,6 +1,6 @@
 #pragma once
 // `gpm export arc` and `gpm export pcfg`: many views offscreen to PNG files, by --jobs
-// worker processes that each keep one GL context; optionally a contact sheet and an
+// worker processes that each keep one renderer; optionally a contact sheet and an
 // HTML index of the images with their verdicts.
 //   - arc: one PNG per test input of every chosen task, each drawn exactly as
 //     `gpm snapshot --view arc --task ID --test N [--run R] [--show-truth]` draws it
