@@ -177,6 +177,15 @@ if(GPM_UI_TEST_SOURCES)
     SKIP_RETURN_CODE 77)
   set_tests_properties(window PROPERTIES ENVIRONMENT "GPM_STORE=${CMAKE_BINARY_DIR}/test-store-ui.sqlite"
     SKIP_RETURN_CODE 77)
+  # The same UI tests with OSMesa offscreen: the software rasteriser is the default, and
+  # the GL paths (atlas uploads, Rebind, a context handed to another thread, frames at
+  # another size) must keep working for GPM_OFFSCREEN=osmesa and for the window.
+  add_test(NAME ui_osmesa COMMAND gpm_ui_tests --test-case-exclude=window*)
+  set_tests_properties(ui_osmesa PROPERTIES
+    ENVIRONMENT "GPM_OFFSCREEN=osmesa;GPM_STORE=${CMAKE_BINARY_DIR}/test-store-ui-osmesa.sqlite;DISPLAY=;WAYLAND_DISPLAY="
+    SKIP_RETURN_CODE 77)
+  # The three write the same scratch folders under the build folder: one at a time.
+  set_tests_properties(ui ui_osmesa window PROPERTIES RESOURCE_LOCK ui_scratch)
 endif()
 
 file(GLOB GPM_HTTP_TEST_SOURCES CONFIGURE_DEPENDS tests/http/*.cpp)
@@ -212,4 +221,10 @@ if(GPM_BENCH_SOURCES AND benchmark_FOUND)
   target_link_libraries(gpm_bench PRIVATE gpm_app benchmark::benchmark)
   target_compile_definitions(gpm_bench PRIVATE GPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GPM_EXE="$<TARGET_FILE:gpm>")
+  # Other PNG encoders to compare with ours (BM_PngWrite); scripts/bench installs them.
+  pkg_check_modules(BENCH_PNG QUIET IMPORTED_TARGET libpng spng)
+  if(BENCH_PNG_FOUND)
+    target_link_libraries(gpm_bench PRIVATE PkgConfig::BENCH_PNG)
+    target_compile_definitions(gpm_bench PRIVATE GPM_BENCH_OTHER_PNG=1)
+  endif()
 endif()

@@ -42,7 +42,7 @@ struct Rgb8 {
     std::uint8_t b = 0;
 };
 
-// Every frame is cleared to this colour before ImGui draws, in both backends.
+// Every frame is cleared to this colour before ImGui draws, in every backend.
 inline constexpr Rgb8 kBackground{0x1C, 0x1E, 0x22};
 
 class Backend {
@@ -54,7 +54,8 @@ public:
     virtual bool NewFrame() = 0;
     // Clears to the background colour and draws ImGui's draw data.
     virtual void RenderDrawData(ImDrawData* draw_data) = 0;
-    // Reads back the frame just rendered (rows flipped, alpha forced to 255).
+    // The frame just rendered, top row first, alpha forced to 255 (GL: read back;
+    // software: rasterised now).
     virtual Image Capture() = 0;
     // Shows the frame (swap buffers); a no-op offscreen.
     virtual void Present() = 0;
@@ -62,14 +63,14 @@ public:
     virtual void ReloadFontTexture() = 0;
     virtual Size FramebufferSize() const = 0;
     virtual bool IsWindow() const = 0;
-    // GL version and renderer, e.g. "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)":
-    // goldens belong to one context path, so logs and test messages name it.
+    // What draws, e.g. "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)" or the software
+    // rasteriser: logs and test messages name it.
     virtual std::string ContextDescription() const { return {}; }
-    // Lets go of the GL context on this thread, so that another thread can use the
+    // Lets go of the GL context (if any) on this thread, so that another thread can use the
     // backend from then on (a host made on a thread while data loads: gpm snapshot).
     virtual void ReleaseThread() {}
-    // Compiles the renderer's shaders and makes its font texture now rather than in
-    // the first frame (on the thread that makes the host, while data loads).
+    // Makes the renderer's device objects (GL: shaders, font texture; software: the
+    // atlas' copy) now rather than in the first frame (on the thread that makes the host, while data loads).
     virtual void PrepareDeviceObjects() {}
     // Frames at another size than the backend's (Export view as PNG at a chosen size):
     // from BeginTarget, with another ImGui context current (one that shares the font
@@ -78,8 +79,8 @@ public:
     virtual bool BeginTarget(Size size, std::string* error) = 0;
     virtual Image EndTarget() = 0;
     // Moves the renderer's bindings from the ImGui context `previous` to the current
-    // one (a fresh context; the caller destroys `previous` afterwards), keeping the GL
-    // context: the next frames come out exactly as from a new backend, without the cost
+    // one (a fresh context; the caller destroys `previous` afterwards), keeping the
+    // backend (and its GL context, if any): the next frames come out exactly as from a new backend, without the cost
     // of making one (batch export draws every image this way). Offscreen only: the
     // window answers false and sets *error.
     virtual bool Rebind(ImGuiContext* /*previous*/, std::string* error) {
@@ -88,12 +89,13 @@ public:
     }
 };
 
-// The ImGui context must exist before either is created; the backend installs the
-// ImGui platform/renderer bindings on it and removes them when destroyed.
+// The ImGui context must exist before a backend is created; a GL backend installs the
+// ImGui platform/renderer bindings on it and removes them when destroyed (the software
+// one only sets ImGuiBackendFlags_RendererHasVtxOffset, as the GL renderer does).
 // Offscreen: the software rasteriser (render/software_raster.h), unless GPM_OFFSCREEN
-// names osmesa or egl (llvmpipe through OSMesa, or EGL surfaceless, which OSMesa falls
-// back to when libOSMesa cannot be opened: Mesa 25.1 removed it). Goldens hold for
-// the software rasteriser and OSMesa alike; EGL differs from OSMesa by ±2 in a few pixels.
+// names osmesa or egl (llvmpipe through OSMesa, or through EGL surfaceless, for Mesa
+// 25.1 and later, which have no OSMesa). Goldens hold for the software rasteriser and
+// OSMesa alike; EGL differs from OSMesa by up to 2 levels in a few pixels.
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error);
 // Whether CreateOffscreenBackend draws on the CPU (no GL library opened): then making
 // one costs little, and the cores are free for the data meanwhile.

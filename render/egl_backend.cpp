@@ -14,6 +14,7 @@
 
 #include "render/gl_functions.h"
 #include "render/offscreen_backend.h"
+#include "render/offscreen_checks.h"
 
 namespace gpm::render::detail {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Gamepad buttons for the clicker view, through GLFW's gamepad input
 // (glfwGetGamepadState). Only render/ touches GLFW: views call this once a frame.
-// Offscreen (OSMesa snapshots, tests) there is no GLFW window and so no gamepad:
+// Offscreen (snapshots, tests) there is no GLFW window and so no gamepad:
 // `available` is false and nothing is polled.
 namespace gpm::render {
 

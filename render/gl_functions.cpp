@@ -249,19 +249,4 @@ Image OffscreenTarget::End() {
     return image;
 }
 
-// ---- checks both offscreen backends make ------------------------------------------------
-
-bool CanCreateOffscreen(Size size, std::string* error) {
-    if (size.width <= 0 || size.height <= 0 || size.width > kMaxOffscreenSide || size.height > kMaxOffscreenSide) {
-        *error = "offscreen size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                 " is outside 1.." + std::to_string(kMaxOffscreenSide);
-        return false;
-    }
-    if (!ImGui::GetCurrentContext()) {
-        *error = "create the ImGui context before the render backend";
-        return false;
-    }
-    return true;
-}
-
 }  // namespace gpm::render::detail

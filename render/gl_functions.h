@@ -125,10 +125,6 @@ private:
     void* m_atlas_texture = nullptr;
 };
 
-// What both offscreen backends check before making a context: the size (1..16384 a
-// side) and an ImGui context to bind to.
-inline constexpr int kMaxOffscreenSide = 16384;
-bool CanCreateOffscreen(Size size, std::string* error);
 
 // dlsym into a typed slot; false when the library lacks the symbol.
 template <typename Fn>

@@ -5,15 +5,13 @@
 
 #include <dlfcn.h>
 
-#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <vector>
 
-#include "render/egl_backend.h"
 #include "render/gl_functions.h"
 #include "render/offscreen_backend.h"
-#include "render/software_backend.h"
+#include "render/offscreen_checks.h"
 
 namespace gpm::render {
 namespace detail {
@@ -52,7 +50,8 @@ const OsMesaApi* OpenOsMesa(const char* library, std::string* error) {
     if (!handle) {
         const char* why = dlerror();
         *error = std::string("cannot open ") + library + " (" + (why ? why : "unknown error") +
-                 "): offscreen rendering needs Mesa's OSMesa library; install the Debian package libosmesa6";
+                 "): GPM_OFFSCREEN=osmesa needs Mesa's OSMesa library (the Debian package libosmesa6; Mesa 25.1 "
+                 "and later have none, and GPM_OFFSCREEN=egl draws with the same llvmpipe)";
         return nullptr;
     }
     OsMesaApi api;
@@ -146,36 +145,5 @@ std::unique_ptr<Backend> CreateOsMesaBackend(Size size, const char* library, std
 }
 
 }  // namespace detail
-
-namespace {
-std::string ChosenOffscreen() {
-    const char* chosen = std::getenv("GPM_OFFSCREEN");
-    return chosen ? chosen : "";
-}
-}  // namespace
-
-bool OffscreenIsSoftware() {
-    const std::string wanted = ChosenOffscreen();
-    return wanted.empty() || wanted == "software";
-}
-
-std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
-    std::string scratch;
-    if (!error) error = &scratch;
-    const std::string wanted = ChosenOffscreen();
-    if (wanted.empty() || wanted == "software") return detail::CreateSoftwareBackend(size, error);
-    if (wanted == "egl") return detail::CreateEglBackend(size, detail::kEglLibrary, error);
-    if (wanted != "osmesa") {
-        *error = "GPM_OFFSCREEN=" + wanted + ": expected software, osmesa or egl";
-        return nullptr;
-    }
-    auto backend = detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
-    if (backend || error->find("cannot open") == std::string::npos) return backend;
-    // No OSMesa (Mesa 25.1 and later): EGL surfaceless draws with the same llvmpipe.
-    std::string egl_error;
-    backend = detail::CreateEglBackend(size, detail::kEglLibrary, &egl_error);
-    if (!backend) *error += "; and " + egl_error;
-    return backend;
-}
 
 }  // namespace gpm::render

@@ -292,34 +292,56 @@ void RasterizeCorners(Corner v0, Corner v1, Corner v2, const RasterTexture& text
 
 }  // namespace
 
-void RasterizeTriangles(const ImDrawVert* vertices, const ImDrawIdx* indices, unsigned index_count,
-                        const RasterTexture& texture, PixelRect clip, Image* frame, ImVec2 offset, ImVec2 scale) {
+void RasterizeTriangles(const ImDrawVert* vertices, std::size_t vertex_count, const ImDrawIdx* indices,
+                        std::size_t index_count, const RasterTexture& texture, PixelRect clip, Image* frame,
+                        ImVec2 offset, ImVec2 scale) {
+    clip.x0 = std::max(clip.x0, 0), clip.y0 = std::max(clip.y0, 0);
+    clip.x1 = std::min(clip.x1, frame->width), clip.y1 = std::min(clip.y1, frame->height);
     if (clip.x0 >= clip.x1 || clip.y0 >= clip.y1 || texture.width <= 0 || texture.height <= 0) return;
-    for (unsigned i = 0; i + 2 < index_count; i += 3)
+    if (frame->rgba.size() < static_cast<std::size_t>(frame->width) * static_cast<std::size_t>(frame->height) * 4) return;
+    for (std::size_t i = 0; i + 2 < index_count; i += 3) {
+        if (indices[i] >= vertex_count || indices[i + 1] >= vertex_count || indices[i + 2] >= vertex_count) continue;
         RasterizeCorners(MakeCorner(vertices[indices[i]], offset, scale), MakeCorner(vertices[indices[i + 1]], offset, scale),
                          MakeCorner(vertices[indices[i + 2]], offset, scale), texture, clip, frame);
+    }
 }
 
-void RasterizeDrawData(const ImDrawData& draw_data, const RasterTexture& atlas, Image* frame) {
-    const std::size_t pixels = static_cast<std::size_t>(frame->width) * static_cast<std::size_t>(frame->height);
-    frame->rgba.resize(pixels * 4);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        std::uint8_t* p = frame->rgba.data() + i * 4;
-        p[0] = kBackground.r, p[1] = kBackground.g, p[2] = kBackground.b, p[3] = 255;
-    }
-    const ImVec2 offset = draw_data.DisplayPos, scale = draw_data.FramebufferScale;
+RasterFrame CopyDrawData(const ImDrawData& draw_data) {
+    RasterFrame frame;
+    frame.offset = draw_data.DisplayPos;
+    frame.scale = draw_data.FramebufferScale;
     for (int n = 0; n < draw_data.CmdListsCount; ++n) {
         const ImDrawList* list = draw_data.CmdLists[n];
-        for (const ImDrawCmd& cmd : list->CmdBuffer) {
-            // The program adds no callbacks; ImGui's own (reset render state) has nothing to reset here.
-            if (cmd.UserCallback) continue;
-            const PixelRect clip = ScissorFromClipRect(
-                (cmd.ClipRect.x - offset.x) * scale.x, (cmd.ClipRect.y - offset.y) * scale.y,
-                (cmd.ClipRect.z - offset.x) * scale.x, (cmd.ClipRect.w - offset.y) * scale.y, frame->width,
-                frame->height);
-            RasterizeTriangles(list->VtxBuffer.Data + cmd.VtxOffset, list->IdxBuffer.Data + cmd.IdxOffset,
-                               cmd.ElemCount, atlas, clip, frame, offset, scale);
-        }
+        const auto vertex_base = static_cast<unsigned>(frame.vertices.size());
+        const auto index_base = static_cast<unsigned>(frame.indices.size());
+        frame.vertices.insert(frame.vertices.end(), list->VtxBuffer.begin(), list->VtxBuffer.end());
+        frame.indices.insert(frame.indices.end(), list->IdxBuffer.begin(), list->IdxBuffer.end());
+        for (const ImDrawCmd& cmd : list->CmdBuffer)
+            if (!cmd.UserCallback)
+                frame.commands.push_back({cmd.ClipRect, vertex_base + cmd.VtxOffset, index_base + cmd.IdxOffset, cmd.ElemCount});
+    }
+    return frame;
+}
+
+void RasterizeFrame(const RasterFrame& frame, const RasterTexture& atlas, Image* image) {
+    const std::size_t pixels = static_cast<std::size_t>(image->width) * static_cast<std::size_t>(image->height);
+    image->rgba.resize(pixels * 4);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        std::uint8_t* p = image->rgba.data() + i * 4;
+        p[0] = kBackground.r, p[1] = kBackground.g, p[2] = kBackground.b, p[3] = 255;
+    }
+    for (const RasterCommand& cmd : frame.commands) {
+        // Out of range only for a frame not made by CopyDrawData: nothing is read beyond.
+        if (cmd.vertex_offset > frame.vertices.size() ||
+            cmd.index_offset + static_cast<std::size_t>(cmd.index_count) > frame.indices.size())
+            continue;
+        const PixelRect clip = ScissorFromClipRect(
+            (cmd.clip.x - frame.offset.x) * frame.scale.x, (cmd.clip.y - frame.offset.y) * frame.scale.y,
+            (cmd.clip.z - frame.offset.x) * frame.scale.x, (cmd.clip.w - frame.offset.y) * frame.scale.y, image->width,
+            image->height);
+        RasterizeTriangles(frame.vertices.data() + cmd.vertex_offset, frame.vertices.size() - cmd.vertex_offset,
+                           frame.indices.data() + cmd.index_offset, cmd.index_count, atlas, clip, image, frame.offset,
+                           frame.scale);
     }
 }
 

@@ -15,6 +15,7 @@
 // Pure computation: no ImGui context is needed, only its draw data.
 #include <imgui.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -32,20 +33,36 @@ struct RasterTexture {
 };
 RasterTexture MakeRasterTexture(const std::uint8_t* rgba, int width, int height);
 
-// The whole frame: cleared to kBackground, then every command list of `draw_data`
-// drawn (commands whose texture is not `atlas`' id are drawn with the atlas too: the
-// program draws no other texture). Alpha ends at 255 (Capture's contract).
-void RasterizeDrawData(const ImDrawData& draw_data, const RasterTexture& atlas, Image* frame);
+// One frame's draw data, copied out of ImGui's lists (which ImGui reuses the next
+// frame): every list's vertices and indices one after another, and its commands with
+// offsets into them.
+struct RasterCommand {
+    ImVec4 clip;  // ImGui coordinates: x0 y0 x1 y1
+    unsigned vertex_offset = 0, index_offset = 0, index_count = 0;
+};
+struct RasterFrame {
+    std::vector<ImDrawVert> vertices;
+    std::vector<ImDrawIdx> indices;
+    std::vector<RasterCommand> commands;
+    ImVec2 offset{0, 0}, scale{1, 1};  // DisplayPos, FramebufferScale
+};
+// Draw callbacks are left out: the program adds none, and ImGui's own (reset render
+// state) has nothing to reset here.
+RasterFrame CopyDrawData(const ImDrawData& draw_data);
 
-// One triangle list into `frame` (exposed for tests): `indices` index `vertices`,
-// every three one triangle, at (position - offset) * scale in pixels, clipped to the
-// pixels [x0,x1) x [y0,y1).
+// The whole frame: cleared to kBackground, then every command drawn with `atlas` (the
+// program draws no other texture). Alpha ends at 255 (Capture's contract).
+void RasterizeFrame(const RasterFrame& frame, const RasterTexture& atlas, Image* image);
+
+// One triangle list into `frame` (exposed for tests): `indices` index `vertices` (a
+// triangle with an index past `vertex_count` is skipped), every three one triangle, at (position - offset) * scale in pixels, clipped to the
+// pixels [x0,x1) x [y0,y1) of the frame.
 struct PixelRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
-void RasterizeTriangles(const ImDrawVert* vertices, const ImDrawIdx* indices, unsigned index_count,
-                        const RasterTexture& texture, PixelRect clip, Image* frame, ImVec2 offset = ImVec2(0, 0),
-                        ImVec2 scale = ImVec2(1, 1));
+void RasterizeTriangles(const ImDrawVert* vertices, std::size_t vertex_count, const ImDrawIdx* indices,
+                        std::size_t index_count, const RasterTexture& texture, PixelRect clip, Image* frame,
+                        ImVec2 offset = ImVec2(0, 0), ImVec2 scale = ImVec2(1, 1));
 
 // The pixels the renderer's glScissor leaves for a clip rectangle (ImGui coordinates,
 // x0 y0 x1 y1) in a frame of `frame_height` rows; empty (x0 >= x1) when it draws nothing.

@@ -135,7 +135,8 @@ int RunSnapshot(const SnapshotOptions& o) {
         for (const auto& e : data.arc->set.errors) std::fprintf(stderr, "gpm: skipped %s\n", e.c_str());
         if (!data.warning.empty()) std::fprintf(stderr, "%s: %s\n", command.c_str(), data.warning.c_str());
         SnapshotTimings t;
-        const std::string backend_name = host ? host->Backend().Name() : "none";
+        // Without one, Render makes the host (and says why it cannot).
+        const std::string backend_name = host ? host->Backend().Name() : "failed; made again after the data";
         OffscreenRenderer renderer;
         if (host) renderer.Adopt(std::move(host), size);
         const render::Image image = renderer.Render(state, data.arc, data.shown, o.frames, &t);

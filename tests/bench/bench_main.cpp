@@ -6,6 +6,12 @@
 // The ARC corpus is found through $GPM_ARC_DIR or ../shared/data/arc beside the
 // checkout; benchmarks that need it are skipped with a message when it is absent.
 #include <benchmark/benchmark.h>
+#ifdef GPM_BENCH_OTHER_PNG
+#include <png.h>
+#include <spng.h>
+
+#include <csetjmp>
+#endif
 #include <stb_image_write.h>
 
 #include <sys/wait.h>
@@ -103,17 +109,84 @@ std::size_t StbFastPng(const gpm::render::Image& image) {
     return bytes.size();
 }
 
+#ifdef GPM_BENCH_OTHER_PNG
+// libpng and libspng asked for what our writer does: RGB, no filter, zlib level 1, to memory.
+std::size_t LibpngFastPng(const gpm::render::Image& image) {
+    png_structp write = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(write);
+    std::vector<unsigned char> bytes;
+    if (setjmp(png_jmpbuf(write))) {
+        png_destroy_write_struct(&write, &info);
+        return 0;
+    }
+    png_set_write_fn(
+        write, &bytes,
+        [](png_structp p, png_bytep data, png_size_t size) {
+            auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(p));
+            out->insert(out->end(), data, data + size);
+        },
+        nullptr);
+    png_set_IHDR(write, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_filter(write, 0, PNG_FILTER_NONE);
+    png_set_compression_level(write, 1);
+    png_write_info(write, info);
+    png_set_filler(write, 0, PNG_FILLER_AFTER);  // on write: drop each row's fourth byte
+    for (int y = 0; y < image.height; ++y)
+        png_write_row(write, const_cast<png_bytep>(image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4));
+    png_write_end(write, info);
+    png_destroy_write_struct(&write, &info);
+    return bytes.size();
+}
+
+std::size_t SpngFastPng(const gpm::render::Image& image) {
+    spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
+    spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
+    spng_set_option(ctx, SPNG_IMG_COMPRESSION_LEVEL, 1);
+    spng_set_option(ctx, SPNG_FILTER_CHOICE, SPNG_DISABLE_FILTERING);
+    spng_ihdr ihdr{};
+    ihdr.width = static_cast<std::uint32_t>(image.width);
+    ihdr.height = static_cast<std::uint32_t>(image.height);
+    ihdr.bit_depth = 8;
+    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;  // spng 0.7 cannot drop alpha while encoding
+    spng_set_ihdr(ctx, &ihdr);
+    std::size_t size = 0;
+    if (spng_encode_image(ctx, image.rgba.data(), image.rgba.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) == 0) {
+        int error = 0;
+        void* png = spng_get_png_buffer(ctx, &size, &error);
+        std::free(png);
+    }
+    spng_ctx_free(ctx);
+    return size;
+}
+#endif
+
 void BM_PngWrite(benchmark::State& state) {
     std::string error;
     auto host = gpm::UiHost::CreateOffscreen({1280, 800}, &error);
     gpm::Workbench wb(gpm::LoadSceneFile(kScene), gpm::RegisteredViews(gpm::LoadArcSource(gpm::DemoArcDir(), "", "all")));
     for (int i = 0; i < 3; ++i) host->Frame(wb);
     const gpm::render::Image image = host->Capture();
-    if (state.range(0) == 2) {
+    if (state.range(0) >= 2) {
+        using Encoder = std::size_t (*)(const gpm::render::Image&);
+        Encoder encode = StbFastPng;
+        const char* label = "before: stb, filter 0, level 1 (encoding only)";
+#ifdef GPM_BENCH_OTHER_PNG
+        if (state.range(0) == 3) encode = LibpngFastPng, label = "libpng 1.6, filter 0, level 1, RGB (encoding only)";
+        if (state.range(0) == 4) encode = SpngFastPng, label = "libspng 0.7, filter 0, level 1, RGBA (encoding only)";
+#else
+        if (state.range(0) > 2) return state.SkipWithError("libpng-dev and libspng-dev: scripts/bench installs them");
+#endif
         std::size_t bytes = 0;
-        for (auto _ : state) bytes = StbFastPng(image);  // encoding only, no file
-        state.SetLabel("before: stb, filter 0, level 1 (encoding only)");
+        for (auto _ : state) bytes = encode(image);  // encoding only, no file
+        state.SetLabel(label);
         state.counters["bytes"] = static_cast<double>(bytes);
+        return;
+    }
+    if (state.range(0) == 5) {  // ours as the batch writes: the file, no fsync
+        for (auto _ : state) gpm::render::WritePng(kOut, image, &error, gpm::render::PngSpeed::Fast, false);
+        state.SetLabel("fast: zlib level 1, filter 0 (file, no fsync)");
+        state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(kOut));
         return;
     }
     const auto speed = state.range(0) == 0 ? gpm::render::PngSpeed::Fast : gpm::render::PngSpeed::Smallest;
@@ -121,7 +194,7 @@ void BM_PngWrite(benchmark::State& state) {
     state.SetLabel(state.range(0) == 0 ? "fast: zlib level 1, filter 0 (file, fsync)" : "smallest: stb adaptive filters (file, fsync)");
     state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(kOut));
 }
-BENCHMARK(BM_PngWrite)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PngWrite)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ReadPixels(benchmark::State& state) {
     std::string error;

@@ -16,6 +16,7 @@
 #include "render/fonts.h"
 #include "render/backend.h"
 #include "tests/golden/image_compare.h"
+#include "tests/scoped_env.h"
 #include "tests/skip.h"
 
 namespace fs = std::filesystem;
@@ -102,9 +103,8 @@ TEST_CASE("every scene matches its golden screenshot, drawn by the software rast
         CAPTURE(scene.filename().string());
         const gpm::AppState state = gpm::LoadSceneFile(scene.string());
         for (const std::string renderer : {"software", "osmesa"}) {
-            setenv("GPM_OFFSCREEN", renderer.c_str(), 1);
+            const gpm::test::ScopedEnv chosen("GPM_OFFSCREEN", renderer.c_str());
             const auto image = gpm::RenderSceneOffscreen(state, DemoDir());
-            unsetenv("GPM_OFFSCREEN");
             CHECK(image.width == state.window_width);
             CHECK(image.height == state.window_height);
             const std::string problem =

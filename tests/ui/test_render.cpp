@@ -17,6 +17,7 @@
 #include "render/osmesa_backend.h"
 #include "render/software_backend.h"
 #include "render/png.h"
+#include "tests/scoped_env.h"
 #include "tests/skip.h"
 
 namespace render = gpm::render;
@@ -167,18 +168,22 @@ TEST_CASE("offscreen backends: size, opaque pixels, colours, top-left origin, th
 TEST_CASE("offscreen backends: the software rasteriser is the default and GPM_OFFSCREEN chooses") {
     ImGuiScope imgui;
     std::string error;
-    unsetenv("GPM_OFFSCREEN");
-    CHECK(std::string(render::CreateOffscreenBackend({64, 64}, &error)->Name()) == "software");
+    gpm::test::ScopedEnv chosen("GPM_OFFSCREEN", nullptr);
+    auto default_backend = render::CreateOffscreenBackend({64, 64}, &error);
+    REQUIRE_MESSAGE(default_backend, error);
+    CHECK(std::string(default_backend->Name()) == "software");
+    CHECK(render::OffscreenIsSoftware());
+    default_backend.reset();
     for (const std::string kind : {"software", "osmesa", "egl"}) {
-        setenv("GPM_OFFSCREEN", kind.c_str(), 1);
+        chosen.Set(kind.c_str());
         auto backend = render::CreateOffscreenBackend({64, 64}, &error);
         REQUIRE_MESSAGE(backend, error);
         CHECK(backend->Name() == kind);
+        CHECK(render::OffscreenIsSoftware() == (kind == "software"));
     }
-    setenv("GPM_OFFSCREEN", "vulkan", 1);
+    chosen.Set("vulkan");
     CHECK(render::CreateOffscreenBackend({64, 64}, &error) == nullptr);
     CHECK(error == "GPM_OFFSCREEN=vulkan: expected software, osmesa or egl");
-    unsetenv("GPM_OFFSCREEN");
 }
 
 TEST_CASE("offscreen backends: one GL backend at a time, and again after the first is gone") {

@@ -170,8 +170,8 @@ TEST_CASE("software rasteriser: clip rectangles, fractional ones included, cut a
             draw->PopClipRect();
         },
         0);
-    CHECK(ScissorFromClipRect(20.7f, 30.2f, 120.4f, 99.9f, 256, 256).x0 == 20);
     const PixelRect r = ScissorFromClipRect(20.7f, 30.2f, 120.4f, 99.9f, 256, 256);
+    CHECK(r.x0 == 20);
     // glScissor(20, int(256 - 99.9) = 156, int(99.7) = 99, int(69.7) = 69): GL rows
     // 156..224, our rows 31..99.
     CHECK(r.x1 == 119);
@@ -227,7 +227,7 @@ TEST_CASE("software backend: a frame at another size is the frame a backend of t
     ImGuiScope scope;
     auto backend = render::detail::CreateSoftwareBackend({640, 400}, &error);
     REQUIRE(backend);
-    Draw(*backend, scene);
+    const render::Image own = Draw(*backend, scene);
     REQUIRE(backend->BeginTarget({320, 240}, &error));
     CHECK_FALSE(backend->BeginTarget({320, 240}, &error));
     CHECK(error.find("already") != std::string::npos);
@@ -241,8 +241,12 @@ TEST_CASE("software backend: a frame at another size is the frame a backend of t
     CHECK(exported.width == 320);
     CHECK(exported.height == 240);
     CHECK(exported.rgba == direct.rgba);
-    // And the backend's own size again after it.
-    CHECK(Draw(*backend, scene).width == 640);
+    // The backend's own frame is as it was before the export (as a GL framebuffer is),
+    // and its next frames are of its own size again.
+    const render::Image after = backend->Capture();
+    CHECK(after.width == 640);
+    CHECK(after.rgba == own.rgba);
+    CHECK(Draw(*backend, scene).rgba == own.rgba);
     CHECK_FALSE(backend->BeginTarget({0, 240}, &error));
 }
 
@@ -279,7 +283,7 @@ TEST_CASE("software rasteriser: a white texture filters only alpha, to the same 
     const ImDrawIdx indices[] = {0, 1, 2};
     const auto draw = [&](const render::detail::RasterTexture& texture) {
         render::Image frame{64, 48, std::vector<std::uint8_t>(64 * 48 * 4, 40)};
-        render::detail::RasterizeTriangles(vertices, indices, 3, texture, {0, 0, 64, 48}, &frame);
+        render::detail::RasterizeTriangles(vertices, 3, indices, 3, texture, {0, 0, 64, 48}, &frame);
         return frame;
     };
     const render::Image a = draw(white), b = draw(general);

@@ -1,5 +1,7 @@
 // The real GLFW window (under Xvfb in CI) draws the same pixels as the offscreen
-// backend for the same scene: both use one ImGui OpenGL 3 renderer.
+// backend for the same scene, within the golden tolerance: the window through the
+// ImGui OpenGL 3 renderer on llvmpipe, offscreen the software rasteriser that follows
+// it (or OSMesa, with GPM_OFFSCREEN=osmesa).
 #include <doctest/doctest.h>
 
 #include "app/scene.h"

@@ -17,6 +17,7 @@
 #include "widgets/file_browser.h"
 #include "app/store/experiment_store.h"
 #include "app/views/arc/arc_state.h"
+#include "app/views/arc/task_budget.h"
 #include "app/sources/tokenizer_source.h"
 #include "app/scene.h"
 #include "tasks/prompt/grid_format.h"
@@ -254,6 +255,25 @@ TEST_CASE("the API key appears in no scene, session, request log or text on scre
     CHECK(ui.wb->TextToDraw().find(secret) == std::string::npos);
     CHECK(ui.wb->Error().find(secret) == std::string::npos);
     unsetenv("GPM_UI_TEST_KEY");
+}
+
+TEST_CASE("a token budget made synchronous while its count runs waits for that count") {
+    // A snapshot's first frames may start the count on a worker before the view is told
+    // to be synchronous; the next Poll must then wait for it, not show "counting...".
+    if (!gpm::AnyEncodingAvailable()) return gpm::test::Skip("a tokenizer encoding", gpm::TokenizerInstallHint());
+    const gpm::ArcSource source = gpm::LoadArcSource(gpm::DemoArcDir(), "", "all");
+    gpm::BudgetSettings settings;
+    settings.format = "listing";
+    settings.alphabet = gpm::Alphabet::Digits();
+    settings.encoding = gpm::AvailableEncodings().front();
+    settings.context = 300;
+    gpm::TaskBudget budget;
+    budget.Update(source.set.tasks, settings);  // on a worker
+    budget.synchronous = true;
+    budget.Poll();
+    CHECK(budget.Ready());
+    CHECK_FALSE(budget.Busy());
+    CHECK(budget.Tokens(0).has_value());
 }
 
 TEST_CASE("with the token view on, the navigator counts each task's prompt and filters those over budget") {

@@ -1,5 +1,6 @@
 #pragma once
-// Drives a Workbench offscreen the way a user would: frames are drawn with OSMesa and
+// Drives a Workbench offscreen the way a user would: frames are drawn offscreen
+// (render::CreateOffscreenBackend: the software rasteriser, or GPM_OFFSCREEN's) and
 // input is injected through ImGuiIO (ImGui 1.86: MousePos, MouseDown[], KeysDown[]).
 // Widgets are found by the names they record in the test item registry.
 #include <doctest/doctest.h>
