@@ -167,6 +167,12 @@ void BM_PngWrite(benchmark::State& state) {
     gpm::Workbench wb(gpm::LoadSceneFile(kScene), gpm::RegisteredViews(gpm::LoadArcSource(gpm::DemoArcDir(), "", "all")));
     for (int i = 0; i < 3; ++i) host->Frame(wb);
     const gpm::render::Image image = host->Capture();
+    if (state.range(0) == 5) {  // ours as the batch writes: the file, no fsync
+        for (auto _ : state) gpm::render::WritePng(kOut, image, &error, gpm::render::PngSpeed::Fast, false);
+        state.SetLabel("fast: zlib level 1, filter 0 (file, no fsync)");
+        state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(kOut));
+        return;
+    }
     if (state.range(0) >= 2) {
         using Encoder = std::size_t (*)(const gpm::render::Image&);
         Encoder encode = StbFastPng;
@@ -181,12 +187,6 @@ void BM_PngWrite(benchmark::State& state) {
         for (auto _ : state) bytes = encode(image);  // encoding only, no file
         state.SetLabel(label);
         state.counters["bytes"] = static_cast<double>(bytes);
-        return;
-    }
-    if (state.range(0) == 5) {  // ours as the batch writes: the file, no fsync
-        for (auto _ : state) gpm::render::WritePng(kOut, image, &error, gpm::render::PngSpeed::Fast, false);
-        state.SetLabel("fast: zlib level 1, filter 0 (file, no fsync)");
-        state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(kOut));
         return;
     }
     const auto speed = state.range(0) == 0 ? gpm::render::PngSpeed::Fast : gpm::render::PngSpeed::Smallest;
