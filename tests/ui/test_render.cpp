@@ -12,6 +12,7 @@
 #include <string>
 
 #include "render/backend.h"
+#include "tests/ui/imgui_scope.h"
 #include "render/fonts.h"
 #include "render/egl_backend.h"
 #include "render/osmesa_backend.h"
@@ -24,22 +25,7 @@ namespace render = gpm::render;
 
 namespace {
 
-// An ImGui context set up for deterministic frames: fixed time step, no .ini file.
-class ImGuiScope {
-public:
-    ImGuiScope() : m_context(ImGui::CreateContext()) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.IniFilename = nullptr;
-        io.LogFilename = nullptr;
-        io.DeltaTime = 1.0f / 60.0f;
-    }
-    ~ImGuiScope() { ImGui::DestroyContext(m_context); }
-    ImGuiScope(const ImGuiScope&) = delete;
-    ImGuiScope& operator=(const ImGuiScope&) = delete;
-
-private:
-    ImGuiContext* m_context;
-};
+using gpm::test::ImGuiScope;
 
 using Rgb = std::array<int, 3>;
 constexpr Rgb kBlue{0x00, 0x74, 0xD9};  // ARC 1

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "render/backend.h"
+#include "tests/ui/imgui_scope.h"
 #include "render/osmesa_backend.h"
 #include "render/software_backend.h"
 #include "render/software_raster.h"
@@ -23,20 +24,7 @@ using render::detail::ScissorFromClipRect;
 
 namespace {
 
-class ImGuiScope {
-public:
-    ImGuiScope() : m_context(ImGui::CreateContext()) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.IniFilename = nullptr;
-        io.DeltaTime = 1.0f / 60.0f;
-    }
-    ~ImGuiScope() { ImGui::DestroyContext(m_context); }
-    ImGuiScope(const ImGuiScope&) = delete;
-    ImGuiScope& operator=(const ImGuiScope&) = delete;
-
-private:
-    ImGuiContext* m_context;
-};
+using gpm::test::ImGuiScope;
 
 using Drawing = std::function<void(ImDrawList*)>;
 
