@@ -44,6 +44,7 @@ void Blend(std::uint8_t* dst, unsigned r, unsigned g, unsigned b, unsigned a) {
 }
 
 int Wrap(int i, int n) {
+    if (i >= 0 && i < n) return i;  // nearly always: no division
     i %= n;
     return i < 0 ? i + n : i;
 }
@@ -63,8 +64,8 @@ void Sample(const RasterTexture& texture, float u, float v, float out[4]) {
     if (!std::isfinite(t)) t = 0.0f;
     const float fs = std::floor(s), ft = std::floor(t);
     const int wx = static_cast<int>((s - fs) * 256.0f + 0.5f), wy = static_cast<int>((t - ft) * 256.0f + 0.5f);
-    const int x0 = WrapIndex(fs, texture.width), x1 = (x0 + 1) % texture.width;
-    const int y0 = WrapIndex(ft, texture.height), y1 = (y0 + 1) % texture.height;
+    const int x0 = WrapIndex(fs, texture.width), x1 = x0 + 1 == texture.width ? 0 : x0 + 1;
+    const int y0 = WrapIndex(ft, texture.height), y1 = y0 + 1 == texture.height ? 0 : y0 + 1;
     const auto texel = [&](int x, int y) {
         return texture.rgba.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(texture.width) + static_cast<std::size_t>(x)) * 4;
     };
@@ -137,6 +138,11 @@ bool NarrowSpan(const Edge& e, std::int64_t py, std::int64_t* lo, std::int64_t* 
     const std::int64_t c = e.dx * (py - e.ya) + e.dy * e.xa - e.bias;  // E at px = 0
     const std::int64_t step = e.dy * kSubpixelOne;                      // E falls by it per pixel
     if (step == 0) return c >= 0;
+    // E is linear in px: inside at both ends of the span, the edge cuts nothing (no
+    // division, which the per-row cost would otherwise be); outside at both, nothing is left.
+    const std::int64_t at_lo = c - step * *lo, at_hi = c - step * *hi;
+    if (at_lo >= 0 && at_hi >= 0) return true;
+    if (at_lo < 0 && at_hi < 0) return false;
     if (step < 0) *lo = std::max(*lo, -FloorDiv(c, -step));             // c - step*px >= 0, px >= -c/-step
     else *hi = std::min(*hi, FloorDiv(c, step));
     return *lo <= *hi;
