@@ -1,15 +1,16 @@
 #pragma once
 // ImGui's draw data rasterised on the CPU, the way Mesa's llvmpipe draws it through the
-// ImGui OpenGL 3 renderer, so that a frame drawn here passes the goldens OSMesa made
-// (tests/ui/test_software_raster.cpp compares every scene). What that takes:
+// ImGui OpenGL 3 renderer, so that one golden holds for both (tests/golden draws every
+// scene with each; tests/ui/test_software_raster.cpp compares primitives). What it takes:
 //   - vertices snapped to 1/256 of a pixel, pixel centres at +0.5, and the top-left
 //     fill rule in GL's bottom-up rows: a pixel centre on an edge belongs to the
 //     triangle whose left edge it is or, in our top-down rows, whose bottom edge;
 //   - colour and texture coordinates interpolated in float at pixel centres;
-//   - the font atlas sampled bilinearly with 8-bit weights, GL_REPEAT, as llvmpipe's
-//     8-bit path does, then multiplied by the colour in float;
+//   - the font atlas sampled bilinearly, GL_REPEAT, with weights rounded to 1/256 and
+//     each lerp rounded to 8 bits, as llvmpipe's 8-bit path does, then multiplied by
+//     the colour in float;
 //   - the result made 8-bit and blended (source alpha, one minus source alpha) in
-//     8-bit arithmetic with exact rounding, as llvmpipe blends into an RGBA8 buffer;
+//     8-bit arithmetic with llvmpipe's rounding, as it blends into an RGBA8 buffer;
 //   - the scissor rectangle computed from the clip rectangle as the renderer does
 //     (truncated to integers in GL's coordinates).
 // Pure computation: no ImGui context is needed, only its draw data.
@@ -54,9 +55,10 @@ RasterFrame CopyDrawData(const ImDrawData& draw_data);
 // program draws no other texture). Alpha ends at 255 (Capture's contract).
 void RasterizeFrame(const RasterFrame& frame, const RasterTexture& atlas, Image* image);
 
-// One triangle list into `frame` (exposed for tests): `indices` index `vertices` (a
-// triangle with an index past `vertex_count` is skipped), every three one triangle, at (position - offset) * scale in pixels, clipped to the
-// pixels [x0,x1) x [y0,y1) of the frame.
+// One triangle list into `frame` (exposed for tests): `indices` index `vertices`, every
+// three one triangle (one with an index past `vertex_count` is skipped), at
+// (position - offset) * scale in pixels, clipped to the pixels [x0,x1) x [y0,y1) of
+// the frame.
 struct PixelRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
