@@ -1,7 +1,7 @@
 #pragma once
 // Owns what drawing a Workbench needs: an ImGui context, the fonts, and a render
-// backend (a window, or offscreen: render::CreateOffscreenBackend). Shared by the GUI, `gpm snapshot` and the
-// UI tests, so all three draw exactly the same frames.
+// backend (a window, or offscreen: render::CreateOffscreenBackend). Shared by the GUI,
+// `gpm snapshot` and the UI tests, so all three draw exactly the same frames.
 #include <memory>
 #include <string>
 
@@ -30,8 +30,8 @@ public:
     bool Frame(Workbench& workbench, bool draw = true);
     // Offscreen: starts again as a host just created (a fresh ImGui context, style,
     // fonts and input), keeping the backend (and its GL context, if any), so that the
-    // next image is drawn as by a new host without the cost of a backend (batch export). Returns false and sets
-    // *error when the backend cannot; the host is then unusable.
+    // next image is drawn as by a new host without the cost of a backend (batch export).
+    // Returns false and sets *error when the backend cannot; the host is then unusable.
     bool Reset(std::string* error);
     // Reads back the frame just drawn (call before Present).
     render::Image Capture();

@@ -1,7 +1,7 @@
 #pragma once
 // Where frames are drawn:
 //   - offscreen, by default: the software rasteriser (render/software_raster.h), which
-//     draws the pixels llvmpipe draws, with no GL library opened;
+//     follows llvmpipe to within a level in a few pixels, with no GL library opened;
 //   - offscreen with GL: OSMesa or EGL surfaceless (libOSMesa / libEGL opened at run time);
 //   - window: GLFW (which opens libGL itself).
 // The GL backends share one ImGui OpenGL 3 renderer, so a window and a snapshot look
@@ -66,11 +66,12 @@ public:
     // What draws, e.g. "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)" or the software
     // rasteriser: logs and test messages name it.
     virtual std::string ContextDescription() const { return {}; }
-    // Lets go of the GL context (if any) on this thread, so that another thread can use the
-    // backend from then on (a host made on a thread while data loads: gpm snapshot).
+    // Lets go of the GL context (if any) on this thread, so that another thread can use
+    // the backend from then on (a host made on a thread while data loads: gpm snapshot).
     virtual void ReleaseThread() {}
     // Makes the renderer's device objects (GL: shaders, font texture; software: the
-    // atlas' copy) now rather than in the first frame (on the thread that makes the host, while data loads).
+    // atlas' copy) now rather than in the first frame (on the thread that makes the
+    // host, while data loads).
     virtual void PrepareDeviceObjects() {}
     // Frames at another size than the backend's (Export view as PNG at a chosen size):
     // from BeginTarget, with another ImGui context current (one that shares the font
@@ -80,8 +81,8 @@ public:
     virtual Image EndTarget() = 0;
     // Moves the renderer's bindings from the ImGui context `previous` to the current
     // one (a fresh context; the caller destroys `previous` afterwards), keeping the
-    // backend (and its GL context, if any): the next frames come out exactly as from a new backend, without the cost
-    // of making one (batch export draws every image this way). Offscreen only: the
+    // backend (and its GL context, if any): the next frames come out exactly as from a
+    // new backend, without the cost of making one (batch export draws every image this way). Offscreen only: the
     // window answers false and sets *error.
     virtual bool Rebind(ImGuiContext* /*previous*/, std::string* error) {
         *error = std::string(Name()) + " cannot move to another ImGui context";

@@ -27,8 +27,8 @@ bool OffscreenIsSoftware() {
 std::unique_ptr<Backend> CreateOffscreenBackend(Size size, std::string* error) {
     std::string scratch;
     if (!error) error = &scratch;
+    if (OffscreenIsSoftware()) return detail::CreateSoftwareBackend(size, error);
     const std::string wanted = ChosenOffscreen();
-    if (wanted.empty() || wanted == "software") return detail::CreateSoftwareBackend(size, error);
     if (wanted == "osmesa") return detail::CreateOsMesaBackend(size, detail::kOsMesaLibrary, error);
     if (wanted == "egl") return detail::CreateEglBackend(size, detail::kEglLibrary, error);
     *error = "GPM_OFFSCREEN=" + wanted + ": expected software, osmesa or egl";

@@ -290,7 +290,8 @@ void RasterizeCorners(Corner v0, Corner v1, Corner v2, const RasterTexture& text
         if (!polygon.empty()) polygon = ClipSide(polygon, axis, kGuardBand, true);
     }
     for (Corner& c : polygon) {
-        if (!(std::fabs(c.fx) <= kGuardBand && std::fabs(c.fy) <= kGuardBand)) return;  // rounding cannot take a corner out; were it to, skip it rather than overflow
+        // Rounding cannot take a corner out of the band; were it to, skip rather than overflow.
+        if (!(std::fabs(c.fx) <= kGuardBand && std::fabs(c.fy) <= kGuardBand)) return;
         SnapCorner(&c);
     }
     for (std::size_t i = 2; i < polygon.size(); ++i) RasterizeTriangle(polygon[0], polygon[i - 1], polygon[i], texture, clip, frame);

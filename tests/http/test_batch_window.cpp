@@ -55,7 +55,6 @@ TEST_CASE("window: Import batch results imports a run's results file on a job an
     ui.Frame();
     ui.Click("batch_import/import");
     ui.FramesWhile([&] { return dialog.Running(); });
-    ui.Frame();
     REQUIRE_FALSE(dialog.Running());
     CHECK(dialog.Report().find("imported 8 items (8 answers, 0 model errors)") != std::string::npos);
     CHECK(ui.wb->Status().find("run " + id + ": finished") != std::string::npos);
@@ -66,7 +65,6 @@ TEST_CASE("window: Import batch results imports a run's results file on a job an
     // The same file again changes nothing.
     ui.Click("batch_import/import");
     ui.FramesWhile([&] { return dialog.Running(); });
-    ui.Frame();
     CHECK(dialog.Report().find("imported 0 items") != std::string::npos);
     CHECK(store.Results(id).size() == 8);
 }
@@ -145,7 +143,6 @@ TEST_CASE("window: the PCFG sweep view lists a batch run as one, and its menu im
     ui.Frame();
     ui.Click("batch_import/import");
     ui.FramesWhile([&] { return dialog.Running(); });
-    ui.Frame();
     REQUIRE_FALSE(dialog.Running());
     CHECK(dialog.Report().find("imported 3 items (3 answers, 0 model errors)") != std::string::npos);
     // The view reads its runs again and shows the imported one, finished.
